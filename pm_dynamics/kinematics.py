@@ -1,0 +1,256 @@
+"""Limb kinematics of a parallel manipulator: the classical and the improved limb models.
+
+Notation of models.md, arrays in the layout of vec3: limb vectors (3, n, N) for n limbs and N samples,
+limb scalars (n, N), platform vectors (3, 1, N), per-limb constants (3, n, 1) or (n, 1).
+
+For every limb type the end-point velocities fix the limb's angular velocity perpendicular to the limb:
+
+    v_b = v + w x e,   Ldot = w_i . v_b,   omega_perp = (w_i x v_b) / L          (paper Eqs. 9-11)
+
+and omega_i = omega_perp + s w_i, where the spin s is what the models disagree on: the classical
+model (paper Eqs. 11-12) takes s = 0; the improved one (paper Sec. 3) takes it from the joint that
+stops the limb spinning, relative to the body that carries that joint's fixed axis u (the base,
+omega_b = 0, or the platform, omega_b = omega). With k = u . w_i, one formula covers every row of the
+models.md table (U: Eq. 20 and 31; R: Sec. 3.1 and Eq. 23; a welded piston has u = 0):
+
+    s = (omega_b . w_i + k u . (omega_perp - omega_b)) / (1 - k^2)
+
+It comes from n . (omega_i - omega_b) = 0 with n = k u - w_i (= u x (u x w_i), normal to both U axes).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .vec3 import cross, dot, norm, rotate_constant
+
+
+@dataclass(frozen=True)
+class LimbGeometry:
+    """Per-limb constants of a mechanism, laid out for the vectorized kinematics: (3, n, 1) or (n, 1).
+
+    Platform-fixed vectors are stacked in ``platform_vectors`` (3, M) = [b_i^m | the platform's COM |
+    spin axes of ``spin_limbs`` | frame axes of ``frame_limbs``] so that one product rotates them all.
+    """
+
+    base_points: np.ndarray          # a_i (3, n, 1)
+    platform_vectors: np.ndarray     # (3, M)
+    spin_limbs: np.ndarray           # limbs whose spin is fixed by a platform joint with an axis
+    frame_limbs: np.ndarray          # limbs whose frame axis is platform-fixed
+    spin_axis_base: np.ndarray       # u of a base joint fixing the spin (3, n, 1); zero otherwise
+    spin_on_platform: np.ndarray     # 1.0 where the spin is fixed relative to the platform (n, 1)
+    frame_axis_base: np.ndarray      # base-fixed vector c giving the limb frame's x axis (3, n, 1)
+    frame_by_cross: np.ndarray       # (n, 1) bool: x_i = unit(c x w_i) (U joints), else unit(c - (c.w) w)
+    frame_free: np.ndarray           # (n, 1) bool: SPS, no joint axis: any x_i perpendicular to w_i
+    platform_spin: bool              # some limb's spin is fixed relative to the platform
+    needs_frame: bool                # some limb's inertia is not symmetric about its axis
+
+    @property
+    def n(self):
+        return self.base_points.shape[1]
+
+    @classmethod
+    def from_mechanism(cls, mechanism):
+        limbs = mechanism.limbs
+        n = len(limbs)
+        spin_base, spin_plat, frame_base, frame_plat = (np.zeros((3, n)) for _ in range(4))
+        on_platform, by_cross, free = np.zeros(n), np.zeros(n, bool), np.zeros(n, bool)
+        for i, limb in enumerate(limbs):
+            # The spin is fixed by the base joint when it is U or R, else by the platform joint.
+            if limb.base_joint in 'UR':
+                spin_base[:, i] = limb.base_axis
+            elif limb.platform_joint in ('U', 'R'):
+                spin_plat[:, i] = limb.platform_axis
+                on_platform[i] = 1.0
+            elif limb.platform_joint == '':
+                on_platform[i] = 1.0     # welded: omega_i = omega, i.e. u = 0 relative to the platform
+            # The limb frame's x axis is the revolute axis the limb carries (models.md, paper Eq. 36).
+            if limb.base_joint in 'UR':
+                frame_base[:, i] = limb.base_axis
+                by_cross[i] = limb.base_joint == 'U'
+            elif limb.platform_joint in ('U', 'R'):
+                frame_plat[:, i] = limb.platform_axis
+                by_cross[i] = limb.platform_joint == 'U'
+            else:
+                free[i] = True
+        spin_limbs = np.flatnonzero(np.abs(spin_plat).sum(0))
+        # Limbs symmetric about their axis (Ixx = Iyy, no products) need no frame: see dynamics.limb_wrench.
+        needs_frame = not all(limb_is_axisymmetric(limb) for limb in limbs)
+        frame_limbs = np.flatnonzero(np.abs(frame_plat).sum(0)) if needs_frame else np.zeros(0, int)
+        bm = np.array([limb.platform_point for limb in limbs]).T
+        com = mechanism.platform.com[:, None]
+        return cls(base_points=np.array([limb.base_point for limb in limbs]).T[:, :, None],
+                   platform_vectors=np.concatenate([bm, com, spin_plat[:, spin_limbs], frame_plat[:, frame_limbs]], 1),
+                   spin_limbs=spin_limbs, frame_limbs=frame_limbs,
+                   spin_axis_base=spin_base[:, :, None], spin_on_platform=on_platform[:, None],
+                   frame_axis_base=frame_base[:, :, None], frame_by_cross=by_cross[:, None],
+                   frame_free=free[:, None], platform_spin=bool(on_platform.any()), needs_frame=needs_frame)
+
+
+@dataclass
+class LimbPose:
+    """Position-level quantities of every limb, (3, n, N) or (n, N)."""
+
+    points: np.ndarray     # (3, n + 1, N): R b_i^m for every limb, then R c of the platform's COM c
+    e: np.ndarray          # R b_i^m
+    w: np.ndarray          # unit limb axis w_i
+    L: np.ndarray          # limb length
+    spin_axis: np.ndarray  # u in the base frame (zero where no joint fixes the spin)
+    spin_k: np.ndarray     # k = u . w_i
+    spin_gain: np.ndarray  # 1 / (1 - k^2): infinite in gimbal lock
+    frame: np.ndarray      # (3, 3, n, N): the limb frame's axes x_i, w_i x x_i, w_i (paper Eq. 36), or None
+
+
+def limb_pose(geometry, p, R):
+    """Limb vectors from the platform pose (models.md): b_i = p + R b_i^m, d_i = b_i - a_i, L_i = |d_i|, w_i = d_i/L_i.
+
+    p (3, 1, N) and R (3, 3, N); returns a LimbPose.
+    """
+    n = geometry.n
+    rotated = rotate_constant(R, geometry.platform_vectors)
+    e = rotated[:, :n]
+    d = p + e - geometry.base_points
+    L = norm(d)
+    w = d / L
+    spin_end = n + 1 + geometry.spin_limbs.size
+    u = _add_platform_part(geometry.spin_axis_base, geometry.spin_limbs, rotated[:, n + 1:spin_end])
+    c = _add_platform_part(geometry.frame_axis_base, geometry.frame_limbs, rotated[:, spin_end:])
+    k = dot(u, w)
+    return LimbPose(points=rotated[:, :n + 1], e=e, w=w, L=L, spin_axis=u, spin_k=k, spin_gain=1.0 / (1.0 - k * k),
+                    frame=limb_frame(geometry, w, c) if geometry.needs_frame else None)
+
+
+def limb_is_axisymmetric(limb):
+    """Cylinder plus piston inertia symmetric about the limb axis: Ixx = Iyy and no products (limb frame)."""
+    inertia = limb.cylinder.inertia + limb.piston.inertia
+    scale = max(abs(inertia).max(), 1e-300)
+    return (abs(inertia[0, 0] - inertia[1, 1]) <= 1e-12 * scale
+            and abs(inertia[0, 1]) + abs(inertia[0, 2]) + abs(inertia[1, 2]) <= 1e-12 * scale)
+
+
+def _add_platform_part(base_part, limbs, rotated):
+    """Base-fixed vectors (3, n, 1) plus the rotated platform-fixed ones of ``limbs``: (3, n, N)."""
+    if limbs.size == 0:
+        return base_part
+    if limbs.size == base_part.shape[1]:
+        return base_part + rotated
+    total = np.repeat(base_part, rotated.shape[-1], axis=-1)
+    total[:, limbs] += rotated
+    return total
+
+
+def limb_frame(geometry, w, c):
+    """Limb frame [x_i, w_i x x_i, w_i] (paper Eq. 36) as (3, 3, n, N): x_i = unit(c x w_i) for a U,
+    unit(c - (c.w_i) w_i) for an R (its axis, already perpendicular to the limb); for an SPS limb any
+    x_i perpendicular to w_i."""
+    by_cross = geometry.frame_by_cross
+    if geometry.frame_free.any():
+        # Cross w_i with the base axis it is least aligned with, which can never be parallel to it.
+        least = np.argmin(np.abs(w), axis=0)
+        fallback = (np.arange(3)[:, None, None] == least[None]).astype(float)
+        c = np.where(geometry.frame_free, fallback, c)
+        by_cross = by_cross | geometry.frame_free
+    if by_cross.all():
+        x = cross(c, w)
+    elif not by_cross.any():
+        x = c - dot(c, w) * w
+    else:
+        x = np.where(by_cross, cross(c, w), c - dot(c, w) * w)
+    frame = np.empty((3,) + w.shape)
+    frame[0] = x / norm(x)
+    frame[1] = cross(w, frame[0])
+    frame[2] = w
+    return frame
+
+
+@dataclass
+class LimbVelocity:
+    omega_x_points: np.ndarray  # omega x R b_i^m and omega x R c (3, n + 1, N), reused by the acceleration
+    v_com: np.ndarray       # velocity of the platform's COM (3, N)
+    v_b: np.ndarray         # velocity of b_i
+    Ldot: np.ndarray        # limb length rate
+    omega_perp: np.ndarray  # limb angular velocity perpendicular to the limb
+    wdot: np.ndarray        # d w_i / dt = omega_perp x w_i
+    spin: np.ndarray        # s = omega_i . w_i (improved model)
+    omega: np.ndarray       # improved limb angular velocity omega_perp + s w_i
+
+
+def limb_velocity(geometry, pose, v, omega):
+    """Limb rates and angular velocity of the improved model (models.md; paper Eqs. 9-11, 20, 23, 31)."""
+    n = geometry.n
+    omega_x_points = cross(omega, pose.points)
+    v_points = v + omega_x_points
+    v_b = v_points[:, :n]
+    Ldot = dot(pose.w, v_b)
+    omega_perp = cross(pose.w, v_b) / pose.L
+    wdot = (v_b - Ldot * pose.w) / pose.L
+    k = pose.spin_k
+    if geometry.platform_spin:
+        omega_b = geometry.spin_on_platform * omega
+        spin = (dot(omega_b, pose.w) + k * dot(pose.spin_axis, omega_perp - omega_b)) * pose.spin_gain
+    else:   # every spin is fixed on the base: omega_b = 0
+        spin = k * dot(pose.spin_axis, omega_perp) * pose.spin_gain
+    return LimbVelocity(omega_x_points=omega_x_points, v_com=v_points[:, n], v_b=v_b, Ldot=Ldot, omega_perp=omega_perp, wdot=wdot, spin=spin,
+                        omega=omega_perp + spin * pose.w)
+
+
+@dataclass
+class LimbAcceleration:
+    a_com: np.ndarray        # acceleration of the platform's COM (3, N)
+    a_b: np.ndarray          # acceleration of b_i
+    Lddot: np.ndarray        # limb length acceleration
+    epsilon_perp: np.ndarray  # d omega_perp / dt
+    wddot: np.ndarray        # d^2 w_i / dt^2
+    epsilon: np.ndarray      # improved limb angular acceleration d omega_i / dt
+
+
+def limb_acceleration(geometry, pose, vel, omega, a, epsilon):
+    """Time derivatives of the limb quantities, exact (differentiating limb_velocity):
+
+        a_b = a + eps x e + omega x (omega x e),   Lddot = w_i . a_b + L |omega_perp|^2,
+        epsilon_perp = (w_i x a_b - 2 Ldot omega_perp) / L,
+        d^2 w_i/dt^2 = (a_b - Lddot w_i - 2 Ldot wdot) / L,
+        epsilon_i = epsilon_perp + sdot w_i + s wdot,
+        sdot = (fdot + kdot h + k hdot + 2 s k kdot) / (1 - k^2), f = omega_b . w_i, h = u . (omega_perp - omega_b),
+    with udot = omega_b x u (u is fixed on the base or on the platform).
+    """
+    w, L, n = pose.w, pose.L, geometry.n
+    a_points = a + cross(epsilon, pose.points) + cross(omega, vel.omega_x_points)
+    a_b = a_points[:, :n]
+    Lddot = dot(w, a_b) + L * dot(vel.omega_perp, vel.omega_perp)
+    epsilon_perp = (cross(w, a_b) - 2.0 * vel.Ldot * vel.omega_perp) / L
+    wddot = (a_b - Lddot * w - 2.0 * vel.Ldot * vel.wdot) / L
+
+    u, k = pose.spin_axis, pose.spin_k
+    if geometry.platform_spin:
+        beta = geometry.spin_on_platform
+        omega_b, epsilon_b = beta * omega, beta * epsilon
+        udot = cross(omega_b, u)
+        kdot = dot(udot, w) + dot(u, vel.wdot)
+        h = dot(u, vel.omega_perp - omega_b)
+        fdot = dot(epsilon_b, w) + dot(omega_b, vel.wdot)
+        hdot = dot(udot, vel.omega_perp - omega_b) + dot(u, epsilon_perp - epsilon_b)
+        sdot = (fdot + kdot * h + k * hdot + 2.0 * vel.spin * k * kdot) * pose.spin_gain
+    else:   # every spin is fixed on the base: omega_b = 0, udot = 0, f = 0
+        kdot = dot(u, vel.wdot)
+        sdot = (kdot * dot(u, vel.omega_perp) + k * dot(u, epsilon_perp) + 2.0 * vel.spin * k * kdot) * pose.spin_gain
+    return LimbAcceleration(a_com=a_points[:, n], a_b=a_b, Lddot=Lddot, epsilon_perp=epsilon_perp, wddot=wddot,
+                            epsilon=epsilon_perp + sdot * w + vel.spin * vel.wdot)
+
+
+
+def omega_jacobian_transpose(tau, w, e, L, u=None, k=None, gain=None, beta=None):
+    """J_omega_i^T tau, split as (y, m): omega_i . tau = v . y + omega . (e x y + m) for every twist V.
+
+    The virtual-work pairing of a torque tau with the limb angular velocity (paper Eqs. 34, 37).
+    From omega_perp . x = v_b . (x x w_i)/L and v_b = v + omega x e:
+        classical (s = 0):  y = (tau x w_i) / L, m = 0;
+        improved: with sigma = (w_i . tau) / (1 - k^2) (``gain`` = 1 / (1 - k^2)), the spin term s (w_i . tau) adds
+                  y = ((tau + sigma k u) x w_i) / L,  m = sigma beta (w_i - k u).
+    Arrays may be per limb (3, n, N) or gathered per constraint normal (3, K, N).
+    """
+    if u is None:
+        return cross(tau, w) / L, 0.0
+    sigma = dot(w, tau) * gain
+    y = cross(tau + sigma * k * u, w) / L
+    return y, sigma * beta * (w - k * u)

@@ -1,0 +1,153 @@
+"""Helpers of the tests that touch ROS: a DDS domain of their own, the node as a separate process, a test client.
+
+Every test that uses them stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) in a domain id of its
+own (from the pid and a counter, in 1..100), so concurrent test runs never hear each other.
+"""
+
+import itertools
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = REPO / 'config'
+NODE_EXECUTABLE = Path(sys.executable).parent / 'pm_dynamics_node'
+_counter = itertools.count()
+
+
+def unique_domain_id():
+    """A DDS domain id in 1..100 for one test: the pid spreads concurrent runs, the counter the tests of a run."""
+    return (os.getpid() * 37 + next(_counter) * 11) % 100 + 1
+
+
+def ros_environment(domain_id, extra=None):
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               PYTHONUNBUFFERED='1', RCUTILS_COLORIZED_OUTPUT='0', RCUTILS_LOGGING_BUFFERED_STREAM='0',
+               OPENBLAS_NUM_THREADS='1', OMP_NUM_THREADS='1')
+    env.update(extra or {})
+    return env
+
+
+class Process:
+    """A child process with its output (stdout and stderr) in a temporary file; `stop` sends SIGINT."""
+
+    def __init__(self, command, domain_id, env=None, cwd=REPO):
+        self.log_file = tempfile.NamedTemporaryFile('w+', suffix='.log', delete=False)
+        self.command = [str(c) for c in command]
+        self.process = subprocess.Popen(self.command, stdout=self.log_file, stderr=subprocess.STDOUT, cwd=cwd,
+                                        env=ros_environment(domain_id, env))
+
+    def output(self):
+        return Path(self.log_file.name).read_text()
+
+    def wait(self, timeout=20.0):
+        return self.process.wait(timeout=timeout)
+
+    def running(self):
+        return self.process.poll() is None
+
+    def stop(self, timeout=10.0):
+        """SIGINT, then the exit status (killed after `timeout`: returns None)."""
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+            try:
+                self.process.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+                return None
+        return self.process.returncode
+
+    def close(self):
+        self.stop()
+        self.log_file.close()
+        os.unlink(self.log_file.name)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def node_process(domain_id, params_file=CONFIG / 'up_spr_spu.yaml', ros_args=(), executable=NODE_EXECUTABLE,
+                 env=None):
+    """pm_dynamics_node --ros-args --params-file <params_file> <ros_args...>, as a separate process."""
+    command = [executable, '--ros-args']
+    if params_file is not None:
+        command += ['--params-file', params_file]
+    return Process(command + list(ros_args), domain_id, env)
+
+
+class Client:
+    """A test node in this process, in its own rclpy context: publishers, recorders, spinning with deadlines."""
+
+    def __init__(self, domain_id, name=None):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+
+        self.rclpy = rclpy
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node(name or f'test_client_{os.getpid()}_{domain_id}', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def record(self, msg_type, topic, qos=10):
+        """Subscribe and keep every message (with its receipt time, monotonic) in the returned list."""
+        received = []
+        self.node.create_subscription(msg_type, topic, lambda msg: received.append((time.monotonic(), msg)), qos)
+        return received
+
+    def spin_until(self, condition, timeout, what='the condition'):
+        deadline = time.monotonic() + timeout
+        while not condition():
+            if time.monotonic() > deadline:
+                raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def spin_for(self, seconds):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def publish_when_matched(self, publisher, msg, timeout=15.0):
+        """Wait for a subscriber (discovery takes a moment), then publish."""
+        self.spin_until(lambda: publisher.get_subscription_count() > 0, timeout,
+                        f'a subscriber on {publisher.topic_name}')
+        publisher.publish(msg)
+
+    def now_ns(self):
+        return self.node.get_clock().now().nanoseconds
+
+    def close(self):
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.rclpy.try_shutdown(context=self.context)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def efforts_array(messages):
+    """(stamps ns (N,), lengths, velocities, efforts (N, n)) of recorded JointState messages."""
+    from pm_dynamics.ros.conversions import time_ns
+
+    msgs = [m for _, m in messages]
+    return (np.array([time_ns(m.header.stamp) for m in msgs], dtype=np.int64),
+            np.array([m.position for m in msgs]), np.array([m.velocity for m in msgs]),
+            np.array([m.effort for m in msgs]))
+
+
+def diagnostic_values(message):
+    """{key: value} of the first status of a DiagnosticArray."""
+    return {kv.key: kv.value for kv in message.status[0].values}

@@ -1,0 +1,73 @@
+"""`colcon build` (colcon from PyPI, in the venv) of a copy of the package: the ament_python install tree has what
+`ros2 run pm_dynamics pm_dynamics_node` needs, and that installed executable, run with --params-file from the
+install's share directory after sourcing install/setup.sh, publishes the efforts Manipulator.solve computes."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+from pm_dynamics import Manipulator, paper_example
+from pm_dynamics.ros.demo_publisher import paper_trajectory_message
+
+from ros_helpers import REPO, Client, Process, efforts_array, unique_domain_id
+
+BIN = Path(sys.executable).parent
+# What is not the package's source: environments, build products, caches.
+NOT_SOURCE = shutil.ignore_patterns('.venv', '.git', 'build', 'install', 'log', 'out', '__pycache__', '*.egg-info',
+                                    '.pytest_cache')
+
+
+@pytest.fixture(scope='module')
+def workspace(tmp_path_factory):
+    root = tmp_path_factory.mktemp('colcon_ws')
+    shutil.copytree(REPO, root / 'src' / 'pm_dynamics', ignore=NOT_SOURCE)
+    env = dict(os.environ, PATH=f'{BIN}{os.pathsep}{os.environ.get("PATH", "")}')
+    build = subprocess.run([str(BIN / 'colcon'), 'build', '--base-paths', 'src'], cwd=root, env=env,
+                           capture_output=True, text=True, timeout=300)
+    assert build.returncode == 0, build.stdout + build.stderr
+    return root
+
+
+def test_install_tree_has_the_executable_the_package_index_and_the_configs(workspace):
+    prefix = workspace / 'install' / 'pm_dynamics'
+    for path in ('lib/pm_dynamics/pm_dynamics_node', 'lib/pm_dynamics/pm_dynamics_demo_trajectory',
+                 'share/ament_index/resource_index/packages/pm_dynamics', 'share/pm_dynamics/package.xml',
+                 'share/pm_dynamics/config/up_spr_spu.yaml', 'share/pm_dynamics/config/stewart_6ups.yaml'):
+        assert (prefix / path).is_file(), path
+    assert os.access(prefix / 'lib/pm_dynamics/pm_dynamics_node', os.X_OK)
+
+
+def _sourced(workspace, command):
+    """bash -c '. install/setup.sh && exec <command>' in the workspace, the venv's bin first on PATH."""
+    return ['bash', '-c', f'cd {workspace} && . install/setup.sh && exec {command}']
+
+
+def test_installed_executable_runs_with_the_installed_config_and_publishes_efforts(workspace):
+    env = {'PATH': f'{BIN}{os.pathsep}{os.environ.get("PATH", "")}'}
+    where = subprocess.run(_sourced(workspace, f'{sys.executable} -c "import pm_dynamics.ros.node as n; '
+                                               'print(n.__file__)"'),
+                           capture_output=True, text=True, env=dict(os.environ, **env), timeout=60)
+    assert where.stdout.startswith(str(workspace / 'install')), where.stdout + where.stderr   # not the repo's copy
+
+    config = workspace / 'install/pm_dynamics/share/pm_dynamics/config/up_spr_spu.yaml'
+    domain = unique_domain_id()
+    node = Process(_sourced(workspace, f'install/pm_dynamics/lib/pm_dynamics/pm_dynamics_node --ros-args '
+                                       f'--params-file {config}'), domain, env=env, cwd=workspace)
+    with node, Client(domain) as client:
+        efforts = client.record(JointState, '/pm_dynamics/efforts')
+        publisher = client.node.create_publisher(MultiDOFJointTrajectory, '/pm_dynamics/trajectory', 10)
+        start = client.now_ns()
+        client.publish_when_matched(publisher, paper_trajectory_message(stamp_ns=start))
+        client.spin_until(lambda: len(efforts) >= 50, 15.0, 'efforts from the installed node')
+        stamps, _, _, forces = efforts_array(efforts)
+        motion = paper_example.motion((stamps - start) * 1e-9)
+        expected = Manipulator.from_yaml(config).solve(motion.position, motion.quaternion, motion.twist, motion.accel)
+        np.testing.assert_allclose(forces, expected.forces, rtol=0, atol=1e-7)
+        assert node.stop() == 0, node.output()

@@ -1,0 +1,110 @@
+"""Power balance, an independent check of the actuator forces: along every trajectory
+
+    sum_i F_i Ldot_i = d(E_kin + E_pot)/dt - P_ext,      P_ext = F_ext . v + T_ext . omega,
+
+with the energy of every body (platform, cylinders, pistons) from the reference's body velocities and
+frames, and d/dt an 8th-order central difference along the analytic trajectory. Checked for the
+reference's forces and for the solver's (Manipulator.solve, improved model)."""
+
+import numpy as np
+import pytest
+
+import motions
+from pm_dynamics import ConfigError, Manipulator
+from pm_dynamics.mechanism import load_parameter_file
+from pm_dynamics.reference import reference_solution
+from pm_dynamics.rotation import quaternion_to_matrix
+
+TOLERANCE = 1e-8
+NODES = np.arange(-4, 5)
+D1 = np.array([1 / 280, -4 / 105, 1 / 5, -4 / 5, 0.0, 4 / 5, -1 / 5, 4 / 105, -1 / 280])
+STEP = 0.02    # s
+
+CASES = {
+    'paper UP+SPR+SPU': (lambda: load_parameter_file(motions.PAPER_CONFIG), motions.paper, 10.0),
+    'stewart 6-UPS': (lambda: load_parameter_file(motions.STEWART_CONFIG), motions.stewart, 4.0),
+    'mixed UPS+SPS+SPU': (motions.mixed_6dof, motions.mixed, 3.0),
+    'translational 3-UPU': (motions.translational_3upu, motions.translation, 3.0),
+    'planar RPS+RPU+RPR': (motions.planar, motions.planar_motion, 3.0),
+}
+CASES.update({f'driven {limb_type}': (lambda limb_type=limb_type: motions.chain_mechanism(limb_type),
+                                      lambda t, limb_type=limb_type: motions.chain_motion(limb_type, t), 3.0)
+              for limb_type in ('UPU', 'UPR', 'RPU', 'SPR', 'UP', 'SP')})
+
+
+def external_wrench(t):
+    t = np.asarray(t)[:, None]
+    return np.concatenate([[3.0, 5.0, -40.0] + 6.0 * np.sin(1.1 * t + [0.0, 1.0, 2.0]),
+                           [1.0, -1.5, 0.5] + 0.8 * np.cos(0.7 * t + [0.5, 1.5, 2.5])], axis=-1)
+
+
+def mechanical_energy(mechanism, motion, ref):
+    """Kinetic plus potential energy of every body, (N,)."""
+    g = mechanism.gravity
+    platform = mechanism.platform
+    R = quaternion_to_matrix(motion.quaternion)
+    omega = motion.twist[:, 3:]
+    inertia = R @ platform.inertia @ np.swapaxes(R, -1, -2)
+    energy = (0.5 * platform.mass * np.sum(ref.platform_com_velocity ** 2, axis=-1)
+              + 0.5 * np.einsum('ni,nij,nj->n', omega, inertia, omega)
+              - platform.mass * ref.platform_com @ g)
+    for i, limb in enumerate(mechanism.limbs):
+        Q = ref.limb_frame[:, i]
+        w_i = ref.limb_omega[:, i]
+        for part in ('cylinder', 'piston'):
+            body = getattr(limb, part)
+            inertia = Q @ body.inertia @ np.swapaxes(Q, -1, -2)
+            energy = energy + (0.5 * body.mass * np.sum(getattr(ref, f'{part}_com_velocity')[:, i] ** 2, axis=-1)
+                               + 0.5 * np.einsum('ni,nij,nj->n', w_i, inertia, w_i)
+                               - body.mass * getattr(ref, f'{part}_com')[:, i] @ g)
+    return energy
+
+
+def power_balance(params, motion_of, duration, loaded):
+    """(actuator power from the reference, from the solver, dE/dt - P_ext), each (N,) at sample times."""
+    manipulator = Manipulator.from_parameters(params)
+    mechanism = manipulator.mechanism
+    t = np.linspace(4 * STEP, duration - 4 * STEP, 40)
+    along = motion_of((t[:, None] + STEP * NODES).ravel())
+    ref_along = reference_solution(mechanism, along.position, along.quaternion, along.twist, along.accel)
+    energy_rate = D1 @ mechanical_energy(mechanism, along, ref_along).reshape(len(t), 9).T / STEP
+
+    motion = motion_of(t)
+    wrench = external_wrench(t) if loaded else np.zeros((len(t), 6))
+    ref = reference_solution(mechanism, motion.position, motion.quaternion, motion.twist, motion.accel, wrench)
+    solved = manipulator.solve(motion.position, motion.quaternion, motion.twist, motion.accel, wrench)
+    external = np.sum(wrench * motion.twist, axis=-1)
+    return (np.sum(ref.forces * ref.velocities, axis=-1), np.sum(solved.forces * solved.velocities, axis=-1),
+            energy_rate - external)
+
+
+@pytest.mark.parametrize('loaded', [False, True], ids=['unloaded', 'external wrench'])
+@pytest.mark.parametrize('case', list(CASES))
+def test_actuator_power_is_the_rate_of_mechanical_energy_minus_external_power(case, loaded):
+    params, motion_of, duration = CASES[case]
+    reference_power, solver_power, expected = power_balance(params(), motion_of, duration, loaded)
+    scale = np.max(np.abs(expected))
+    assert scale > 1.0   # watts: the motion does work
+    assert np.max(np.abs(reference_power - expected)) < TOLERANCE * scale
+    assert np.max(np.abs(solver_power - expected)) < TOLERANCE * scale
+
+
+def test_reference_balances_power_for_an_sp_limb_whose_inertia_is_not_symmetric_about_its_axis():
+    """Models.md gives an SP limb (S at the base, piston welded) no frame; the reference takes one fixed
+    in the platform, so any inertia is fine there."""
+    reference_power, _, expected = power_balance(motions.sp_3sps(axisymmetric=False), motions.sp_motion, 3.0, True)
+    assert np.max(np.abs(reference_power - expected)) < TOLERANCE * np.max(np.abs(expected))
+
+
+@pytest.mark.xfail(strict=True, reason='solver: the SP limb frame (x from the base axis least aligned with w_i) '
+                                       'is not fixed in the limb, so a non-axisymmetric SP inertia breaks the '
+                                       'power balance (~8e-5); reported to the lead')
+def test_solver_balances_power_or_rejects_an_sp_limb_whose_inertia_is_not_symmetric_about_its_axis():
+    params = motions.sp_3sps(axisymmetric=False)
+    try:
+        Manipulator.from_parameters(params)
+    except ConfigError as error:          # rejecting the data, as for SPS limbs, is a fix too
+        assert 'limbs.s0.' in str(error) and 'inertia' in str(error)
+        return
+    _, solver_power, expected = power_balance(params, motions.sp_motion, 3.0, True)
+    assert np.max(np.abs(solver_power - expected)) < TOLERANCE * np.max(np.abs(expected))
