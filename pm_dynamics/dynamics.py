@@ -121,8 +121,16 @@ def actuator_forces(J_m, Z, W):
     if Z is None:
         A = J_m.transpose(0, 2, 1)
         regularity = np.abs(np.linalg.det(A)) / np.prod(np.sqrt((J_m * J_m).sum(-1)), axis=-1)
-        return ActuatorSolve(forces=np.linalg.solve(A, rhs)[..., 0], regularity=regularity)
+        return ActuatorSolve(forces=_solve(A, rhs, regularity)[..., 0], regularity=regularity)
     M = J_m.transpose(0, 2, 1) @ J_m + Z.transpose(0, 2, 1) @ Z
     diagonal = np.einsum('nii->ni', M)
     regularity = np.sqrt(np.clip(np.linalg.det(M) / np.prod(diagonal, axis=-1), 0.0, None))
-    return ActuatorSolve(forces=(J_m @ np.linalg.solve(M, rhs))[..., 0], regularity=regularity)
+    return ActuatorSolve(forces=(J_m @ _solve(M, rhs, regularity))[..., 0], regularity=regularity)
+
+
+def _solve(A, rhs, regularity):
+    """np.linalg.solve, with exactly singular matrices (regularity 0, reported by the caller) replaced by I."""
+    try:
+        return np.linalg.solve(A, rhs)
+    except np.linalg.LinAlgError:
+        return np.linalg.solve(np.where((regularity > 0.0)[:, None, None], A, np.eye(A.shape[-1])), rhs)

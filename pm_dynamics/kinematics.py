@@ -71,6 +71,9 @@ class LimbGeometry:
             elif limb.platform_joint in ('U', 'R'):
                 frame_plat[:, i] = limb.platform_axis
                 by_cross[i] = limb.platform_joint == 'U'
+            elif limb.platform_joint == '':
+                # Welded to the platform (SP): the limb turns with it, so any platform-fixed normal will do.
+                frame_plat[:, i] = _perpendicular(limb.platform_axis)
             else:
                 free[i] = True
         spin_limbs = np.flatnonzero(np.abs(spin_plat).sum(0))
@@ -120,6 +123,13 @@ def limb_pose(geometry, p, R):
                     frame=limb_frame(geometry, w, c) if geometry.needs_frame else None)
 
 
+def _perpendicular(axis):
+    """A unit vector perpendicular to ``axis``: its cross product with the base axis least aligned with it."""
+    other = np.eye(3)[np.argmin(np.abs(axis))]
+    normal = np.cross(axis, other)
+    return normal / np.linalg.norm(normal)
+
+
 def limb_is_axisymmetric(limb):
     """Cylinder plus piston inertia symmetric about the limb axis: Ixx = Iyy and no products (limb frame)."""
     inertia = limb.cylinder.inertia + limb.piston.inertia
@@ -141,8 +151,8 @@ def _add_platform_part(base_part, limbs, rotated):
 
 def limb_frame(geometry, w, c):
     """Limb frame [x_i, w_i x x_i, w_i] (paper Eq. 36) as (3, 3, n, N): x_i = unit(c x w_i) for a U,
-    unit(c - (c.w_i) w_i) for an R (its axis, already perpendicular to the limb); for an SPS limb any
-    x_i perpendicular to w_i."""
+    unit(c - (c.w_i) w_i) for an R (its axis, already perpendicular to the limb) or a limb welded to the
+    platform (c platform-fixed); for an SPS limb any x_i perpendicular to w_i."""
     by_cross = geometry.frame_by_cross
     if geometry.frame_free.any():
         # Cross w_i with the base axis it is least aligned with, which can never be parallel to it.

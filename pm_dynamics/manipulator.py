@@ -110,7 +110,8 @@ class Manipulator:
 
         position (3,), quaternion (4,) xyzw, twist (6,) = [v, omega], accel (6,) = [a, epsilon] and the
         external wrench (6,) = [F, T] at o' (default zero), all in the base frame; or N samples of each with
-        a leading axis N. ``model``: 'improved' or 'classical' (default: the configured one).
+        a leading axis N (a (6,) wrench then loads every sample). ``model``: 'improved' or 'classical'
+        (default: the configured one).
         Raises MotionError listing every sample that cannot be solved, and why.
         """
         model = self.mechanism.model if model is None else model
@@ -152,6 +153,8 @@ class Manipulator:
         single = np.ndim(position) == 1
         if wrench is None:
             wrench = np.zeros(np.shape(twist))
+        elif not single and np.ndim(wrench) == 1:   # one constant load for every sample
+            wrench = np.broadcast_to(wrench, (len(position), np.shape(wrench)[0]))
         arrays = []
         for (name, size), value in zip(self._INPUTS, (position, quaternion, twist, accel, wrench)):
             array = np.asarray(value, dtype=float)

@@ -79,7 +79,8 @@ def rotation_quaternion(phi):
 def quaternion_product(p, q):
     """Hamilton product p q (..., 4), xyzw: the rotation R(p) R(q)."""
     pv, pw, qv, qw = p[..., :3], p[..., 3:], q[..., :3], q[..., 3:]
-    return np.concatenate([pw * qv + qw * pv + _cross(pv, qv), pw * qw - np.einsum('...i,...i->...', pv, qv)[..., None]], -1)
+    scalar = pw * qw - np.einsum('...i,...i->...', pv, qv)[..., None]
+    return np.concatenate([pw * qv + qw * pv + _cross(pv, qv), scalar], -1)
 
 
 def angular_rates(phi, dphi, ddphi):
@@ -145,8 +146,8 @@ class Trajectory:
     """Way-points of the platform, sampled with `sample` (see the module docstring for the interpolation).
 
     times (K,) strictly increasing (s); position (K, 3); quaternion (K, 4) xyzw, unit within
-    QUATERNION_NORM_TOLERANCE (normalized here); twist (K, 6) or None; accel (K, 6) or None (only with twists). Raises ValueError
-    naming the point when the points cannot be interpolated.
+    QUATERNION_NORM_TOLERANCE (normalized here); twist (K, 6) or None; accel (K, 6) or None (only with twists).
+    Raises ValueError naming the point when the points cannot be interpolated.
     """
 
     def __init__(self, times, position, quaternion, twist=None, accel=None):

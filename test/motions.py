@@ -306,7 +306,8 @@ def rp_rps():
 
 def sp_3sps(axisymmetric=True):
     """SP (S at the base, piston welded along platform z) + three SPS: 4 DOF. Models.md defines no limb
-    frame for SP, so by default its inertia is symmetric about the limb axis."""
+    frame for SP; the package takes a platform-fixed one (the limb turns with the platform), tested with
+    ``axisymmetric=False``."""
     params = {}
     _platform(params)
     symmetric = (0.045, 0.045, 0.012, 0.0, 0.0, 0.0), (0.030, 0.030, 0.009, 0.0, 0.0, 0.0)
@@ -350,10 +351,7 @@ def chain_mechanism(limb_type):
     _platform(params)
     w0, _, base_axis, platform_axis = _chain_geometry(limb_type)
     a, bm = _CHAIN_LIMB
-    spin_free_inertia = dict(cylinder=(3.0, 0.22, (0.045, 0.045, 0.012, 0.0, 0.0, 0.0)),
-                             piston=(1.5, 0.25, (0.030, 0.030, 0.009, 0.0, 0.0, 0.0)))
-    _limb(params, 'x', limb_type, a, bm, base_axis=base_axis, platform_axis=platform_axis,
-          **(spin_free_inertia if limb_type == 'SP' else {}))
+    _limb(params, 'x', limb_type, a, bm, base_axis=base_axis, platform_axis=platform_axis)
     names = ['x']
     dof = {'S': 3, 'U': 2, 'R': 1, '': 0}
     count = dof[limb_type[0]] + 1 + dof[limb_type[2:]]

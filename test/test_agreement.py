@@ -1,14 +1,19 @@
 """The fast solver (Manipulator.solve, improved model) against the independent exact reference
 (pm_dynamics.reference): every output, for every limb type the configuration accepts, to 1e-8 of
-each quantity's scale (max abs error / max abs value along the trajectory, per limb)."""
+each quantity's scale (max abs error / max abs value along the trajectory, per limb), with and without
+an external wrench. SP limbs get an inertia symmetric about their axis: models.md defines no SP limb
+frame (test_power_balance has the non-symmetric case)."""
 
 import numpy as np
 import pytest
 
-import motions
 from pm_dynamics import Manipulator
 from pm_dynamics.mechanism import LIMB_TYPE
 from pm_dynamics.reference import reference_solution
+
+import motions
+from motions import external_wrench
+
 
 TOLERANCE = 1e-8
 FIELDS = ('lengths', 'velocities', 'accelerations', 'forces', 'limb_omega', 'limb_epsilon')
@@ -25,18 +30,13 @@ CASES = {
                            motions.planar_motion),
     'RP+RPS': (lambda: Manipulator.from_parameters(motions.rp_rps()), motions.rp_motion),
     'SP+3SPS': (lambda: Manipulator.from_parameters(motions.sp_3sps()), motions.sp_motion),
+    'SP+3SPS, SP inertia not axisymmetric': (lambda: Manipulator.from_parameters(motions.sp_3sps(False)),
+                                             motions.sp_motion),
 }
 # Each limb type driven through its own joints (spin included), with 6-DOF limbs around it.
 CASES.update({f'driven {limb_type}': (lambda limb_type=limb_type: Manipulator.from_parameters(
     motions.chain_mechanism(limb_type)), lambda limb_type=limb_type: motions.chain_motion(limb_type))
     for limb_type in motions.ALL_LIMB_TYPES})
-
-
-def external_wrench(t):
-    """A time-varying load [F, T] at o' in {B}: a payload's weight plus oscillating force and torque."""
-    t = np.asarray(t)[:, None]
-    return np.concatenate([[4.0, -6.0, -50.0] + 8.0 * np.sin(1.3 * t + [0.0, 1.0, 2.0]),
-                           [1.5, -2.0, 0.8] + 1.2 * np.cos(0.9 * t + [0.5, 1.5, 2.5])], axis=-1)
 
 
 def scaled_errors(result, ref):

@@ -5,15 +5,16 @@ literally in the paper's matrix form, sample by sample."""
 import numpy as np
 import pytest
 
-import motions
 from pm_dynamics import Manipulator
 from pm_dynamics.mechanism import load_parameter_file
 from pm_dynamics.paper_example import coordinates
 from pm_dynamics.rotation import quaternion_to_matrix
 
+import motions
+from motions import external_wrench, relative_error, stencil_derivative, stencil_times
+
+
 TOLERANCE = 1e-10
-NODES = np.arange(-4, 5)
-D1 = np.array([1 / 280, -4 / 105, 1 / 5, -4 / 5, 0.0, 4 / 5, -1 / 5, 4 / 105, -1 / 280])
 E3 = np.eye(3)
 
 
@@ -114,16 +115,6 @@ CASES = {  # (parameters, motion on a coarse grid: the literal model runs sample
 }
 
 
-def external_wrench(t):
-    t = np.asarray(t)[:, None]
-    return np.concatenate([[3.0, 5.0, -40.0] + 6.0 * np.sin(1.1 * t + [0.0, 1.0, 2.0]),
-                           [1.0, -1.5, 0.5] + 0.8 * np.cos(0.7 * t + [0.5, 1.5, 2.5])], axis=-1)
-
-
-def relative_error(value, expected):
-    return float(np.max(np.abs(value - expected)) / np.max(np.abs(expected)))
-
-
 @pytest.mark.parametrize('case', list(CASES))
 def test_classical_limb_kinematics_are_eqs_11_and_12(case):
     params, motion_of, _ = CASES[case]
@@ -144,15 +135,15 @@ def test_eq_12_is_the_time_derivative_of_eq_11():
     trajectory), so the comparison above checks the paper's model and not a misprint."""
     mechanism = Manipulator.from_yaml(motions.PAPER_CONFIG).mechanism
     t, h = np.linspace(0.5, 9.5, 7), 1e-2
-    along = motions.paper((t[:, None] + h * NODES).ravel())
+    along = motions.paper(stencil_times(t, h))
     R = quaternion_to_matrix(along.quaternion)
     omega = np.array([[classical_limb(p, r, V, Vd, limb)['omega_i'] for limb in mechanism.limbs]
-                      for p, r, V, Vd in zip(along.position, R, along.twist, along.accel)]).reshape(len(t), 9, -1, 3)
+                      for p, r, V, Vd in zip(along.position, R, along.twist, along.accel)])
     centre = motions.paper(t)
     epsilon = np.array([[classical_limb(p, r, V, Vd, limb)['epsilon_i'] for limb in mechanism.limbs]
                         for p, r, V, Vd in zip(centre.position, quaternion_to_matrix(centre.quaternion),
                                                centre.twist, centre.accel)])
-    assert relative_error(np.einsum('k,nkij->nij', D1, omega) / h, epsilon) < 1e-9
+    assert relative_error(stencil_derivative(omega, h, 1), epsilon) < 1e-9
 
 
 @pytest.mark.parametrize('loaded', [False, True], ids=['unloaded', 'external wrench'])

@@ -400,7 +400,8 @@ BAD_CONFIGURATIONS = {
     'unknown': (None, ['-p', 'rate_hs:=100.0'], 'bad configuration: rate_hs: unknown parameter'),
     'out of range': (None, ['-p', 'rate_hz:=0.0'], 'bad configuration: rate_hz: must be in [1, 10000], got 0'),
     'wrong type': (None, ['-p', 'base_frame:=3'], 'bad configuration: base_frame: must be a string, got 3'),
-    'no file': ('missing file', [], "pm_dynamics_node: cannot start: failed to initialize rcl: Couldn't parse params file"),
+    'no file': ('missing file', [],
+                "pm_dynamics_node: cannot start: failed to initialize rcl: Couldn't parse params file"),
 }
 
 

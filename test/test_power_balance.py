@@ -9,15 +9,16 @@ reference's forces and for the solver's (Manipulator.solve, improved model)."""
 import numpy as np
 import pytest
 
-import motions
-from pm_dynamics import ConfigError, Manipulator
+from pm_dynamics import Manipulator
 from pm_dynamics.mechanism import load_parameter_file
 from pm_dynamics.reference import reference_solution
 from pm_dynamics.rotation import quaternion_to_matrix
 
+import motions
+from motions import external_wrench, stencil_derivative, stencil_times
+
+
 TOLERANCE = 1e-8
-NODES = np.arange(-4, 5)
-D1 = np.array([1 / 280, -4 / 105, 1 / 5, -4 / 5, 0.0, 4 / 5, -1 / 5, 4 / 105, -1 / 280])
 STEP = 0.02    # s
 
 CASES = {
@@ -30,12 +31,6 @@ CASES = {
 CASES.update({f'driven {limb_type}': (lambda limb_type=limb_type: motions.chain_mechanism(limb_type),
                                       lambda t, limb_type=limb_type: motions.chain_motion(limb_type, t), 3.0)
               for limb_type in ('UPU', 'UPR', 'RPU', 'SPR', 'UP', 'SP')})
-
-
-def external_wrench(t):
-    t = np.asarray(t)[:, None]
-    return np.concatenate([[3.0, 5.0, -40.0] + 6.0 * np.sin(1.1 * t + [0.0, 1.0, 2.0]),
-                           [1.0, -1.5, 0.5] + 0.8 * np.cos(0.7 * t + [0.5, 1.5, 2.5])], axis=-1)
 
 
 def mechanical_energy(mechanism, motion, ref):
@@ -65,9 +60,9 @@ def power_balance(params, motion_of, duration, loaded):
     manipulator = Manipulator.from_parameters(params)
     mechanism = manipulator.mechanism
     t = np.linspace(4 * STEP, duration - 4 * STEP, 40)
-    along = motion_of((t[:, None] + STEP * NODES).ravel())
+    along = motion_of(stencil_times(t, STEP))
     ref_along = reference_solution(mechanism, along.position, along.quaternion, along.twist, along.accel)
-    energy_rate = D1 @ mechanical_energy(mechanism, along, ref_along).reshape(len(t), 9).T / STEP
+    energy_rate = stencil_derivative(mechanical_energy(mechanism, along, ref_along), STEP, 1)
 
     motion = motion_of(t)
     wrench = external_wrench(t) if loaded else np.zeros((len(t), 6))
@@ -96,15 +91,8 @@ def test_reference_balances_power_for_an_sp_limb_whose_inertia_is_not_symmetric_
     assert np.max(np.abs(reference_power - expected)) < TOLERANCE * np.max(np.abs(expected))
 
 
-@pytest.mark.xfail(strict=True, reason='solver: the SP limb frame (x from the base axis least aligned with w_i) '
-                                       'is not fixed in the limb, so a non-axisymmetric SP inertia breaks the '
-                                       'power balance (~8e-5); reported to the lead')
-def test_solver_balances_power_or_rejects_an_sp_limb_whose_inertia_is_not_symmetric_about_its_axis():
+def test_solver_balances_power_for_an_sp_limb_whose_inertia_is_not_symmetric_about_its_axis():
+    """A welded limb turns with the platform, so its inertia frame must be platform-fixed (kinematics.limb_frame)."""
     params = motions.sp_3sps(axisymmetric=False)
-    try:
-        Manipulator.from_parameters(params)
-    except ConfigError as error:          # rejecting the data, as for SPS limbs, is a fix too
-        assert 'limbs.s0.' in str(error) and 'inertia' in str(error)
-        return
     _, solver_power, expected = power_balance(params, motions.sp_motion, 3.0, True)
     assert np.max(np.abs(solver_power - expected)) < TOLERANCE * np.max(np.abs(expected))

@@ -4,27 +4,18 @@ statics and Newton-Euler solves, the paper's own J_B, and finite differences alo
 import numpy as np
 import pytest
 
-import motions
-import pm_dynamics.reference as reference
 from pm_dynamics.errors import MotionError
 from pm_dynamics.mechanism import Mechanism, load_parameter_file
 from pm_dynamics.paper_example import coordinates
+import pm_dynamics.reference as reference
 from pm_dynamics.reference import body_poses, reference_kinematics, reference_solution
 from pm_dynamics.rotation import quaternion_to_matrix
 
-# 8th-order central differences for derivatives along an analytic trajectory.
-NODES = np.arange(-4, 5)
-D1 = np.array([1 / 280, -4 / 105, 1 / 5, -4 / 5, 0.0, 4 / 5, -1 / 5, 4 / 105, -1 / 280])
-D2 = np.array([-1 / 560, 8 / 315, -1 / 5, 8 / 5, -205 / 72, 8 / 5, -1 / 5, 8 / 315, -1 / 560])
+import motions
+from motions import relative_error, stencil_derivative, stencil_times
+
 
 G = 9.81
-
-
-def relative_error(value, expected):
-    """max |value - expected| / max |expected|: an error relative to the quantity's scale (absolute where
-    the expected quantity is identically zero)."""
-    scale = np.max(np.abs(expected))
-    return float(np.max(np.abs(np.asarray(value) - expected)) / (scale if scale > 0.0 else 1.0))
 
 
 def solve(mechanism, motion, wrench=None):
@@ -80,14 +71,12 @@ def test_motion_twist_and_accel_are_the_derivatives_of_the_pose(name):
     motion_of = MOTIONS[name]
     t = motions.times(3.0, 7.0) + 0.1
     h = 1e-2
-    along = motion_of((t[:, None] + h * NODES).ravel())
-    p = along.position.reshape(len(t), 9, 3)
-    R = quaternion_to_matrix(along.quaternion).reshape(len(t), 9, 3, 3)
+    along = motion_of(stencil_times(t, h))
+    R = quaternion_to_matrix(along.quaternion)
     centre = motion_of(t)
     R0 = quaternion_to_matrix(centre.quaternion)
-    v, a = np.einsum('k,nkj->nj', D1, p) / h, np.einsum('k,nkj->nj', D2, p) / h ** 2
-    Rdot = np.einsum('k,nkij->nij', D1, R) / h
-    Rddot = np.einsum('k,nkij->nij', D2, R) / h ** 2
+    v, a = stencil_derivative(along.position, h, 1), stencil_derivative(along.position, h, 2)
+    Rdot, Rddot = stencil_derivative(R, h, 1), stencil_derivative(R, h, 2)
     omega = vee(Rdot @ np.swapaxes(R0, -1, -2))
     epsilon = vee(Rddot @ np.swapaxes(R0, -1, -2))   # d/dt(Rdot R^T) = Rddot R^T + (symmetric)
     for value, expected in ((v, centre.twist[:, :3]), (omega, centre.twist[:, 3:]),
@@ -217,26 +206,22 @@ def test_local_curve_gives_the_derivatives_along_the_true_trajectory(name):
     mechanism = build()
     t = motions.times(3.0, 3.0) + 0.05
     h = 5e-3
-    along = motion_of((t[:, None] + h * NODES).ravel())
-    poses = body_poses(mechanism, along.position.reshape(len(t), 9, 3),
-                       quaternion_to_matrix(along.quaternion).reshape(len(t), 9, 3, 3))
+    along = motion_of(stencil_times(t, h))
+    poses = body_poses(mechanism, along.position, quaternion_to_matrix(along.quaternion))
     result = solve(mechanism, motion_of(t))
     Q = result.limb_frame
-    Qdot = np.einsum('k,nk...->n...', D1, poses['frame']) / h
-    Qddot = np.einsum('k,nk...->n...', D2, poses['frame']) / h ** 2
+    Qdot, Qddot = stencil_derivative(poses['frame'], h, 1), stencil_derivative(poses['frame'], h, 2)
     free = np.array([limb.type == 'SPS' for limb in mechanism.limbs])
     w = Q[..., 2]
-    wdot = np.einsum('k,nk...->n...', D1, poses['axis']) / h
-    wddot = np.einsum('k,nk...->n...', D2, poses['axis']) / h ** 2
+    wdot, wddot = stencil_derivative(poses['axis'], h, 1), stencil_derivative(poses['axis'], h, 2)
     omega = np.where(free[:, None], np.cross(w, wdot), vee(Qdot @ np.swapaxes(Q, -1, -2)))
     epsilon = np.where(free[:, None], np.cross(w, wddot), vee(Qddot @ np.swapaxes(Q, -1, -2)))
     assert relative_error(result.limb_omega, omega) < 1e-9
     assert relative_error(result.limb_epsilon, epsilon) < 1e-7
     for body in ('cylinder', 'piston', 'platform'):
-        assert relative_error(getattr(result, f'{body}_com_velocity'),
-                              np.einsum('k,nk...->n...', D1, poses[body]) / h) < 1e-9
+        assert relative_error(getattr(result, f'{body}_com_velocity'), stencil_derivative(poses[body], h, 1)) < 1e-9
         assert relative_error(getattr(result, f'{body}_com_acceleration'),
-                              np.einsum('k,nk...->n...', D2, poses[body]) / h ** 2) < 1e-7
+                              stencil_derivative(poses[body], h, 2)) < 1e-7
 
 
 @pytest.mark.parametrize('name', ['paper', 'mixed', 'planar'])
