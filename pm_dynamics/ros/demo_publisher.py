@@ -1,25 +1,27 @@
 """pm_dynamics_demo_trajectory: sends the paper's Sec. 5 trajectory (pm_dynamics.paper_example) to the node.
 
-    pm_dynamics_demo_trajectory [--rate 100] [--delay 0.5] [--loop] [--ros-args ...]
+    pm_dynamics_demo_trajectory [--rate 100] [--delay 0.5] [--loop] [--subscribers 1] [--ros-args ...]
 
 Points every 1/rate s with the exact velocities and accelerations, stamped to start `delay` s after sending, on
 /pm_dynamics/trajectory (remap it with --ros-args -r /pm_dynamics/trajectory:=...). Without --loop it sends the
 10 s trajectory once and exits; with --loop it keeps the motion going (it is periodic) until stopped, sending every
 second the next LOOP_WINDOW s of it, all stamped at the same start so that each message continues the last.
+It sends nothing before `subscribers` subscriptions (the node's, by default only it) are matched.
 """
 
 import argparse
 import math
 import sys
+import time
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from .. import paper_example
 from .conversions import trajectory_message
+from .spinning import spin
 
 TOPIC = '/pm_dynamics/trajectory'
 LOOP_WINDOW = 3.0
@@ -35,16 +37,16 @@ def paper_trajectory_message(rate_hz=100.0, stamp_ns=0, start=0.0, end=paper_exa
 
 
 class DemoPublisher(Node):
-    def __init__(self, rate_hz, delay, loop):
+    def __init__(self, rate_hz, delay, loop, subscribers=1):
         super().__init__('pm_dynamics_demo_trajectory')
-        self.rate_hz, self.delay, self.loop = rate_hz, delay, loop
+        self.rate_hz, self.delay, self.loop, self.subscribers = rate_hz, delay, loop, subscribers
         self.publisher = self.create_publisher(MultiDOFJointTrajectory, TOPIC, 10)
         self.start_ns = None
-        self.done = False
+        self.sent_at = None        # monotonic time the one-shot trajectory was sent
         self.create_timer(0.05, self._step)
 
     def _step(self):
-        if self.done or self.publisher.get_subscription_count() == 0:
+        if self.sent_at is not None or self.publisher.get_subscription_count() < self.subscribers:
             return      # wait for the node (discovery takes a moment)
         now = self.get_clock().now().nanoseconds
         if self.start_ns is None:
@@ -56,7 +58,7 @@ class DemoPublisher(Node):
             self.publisher.publish(paper_trajectory_message(self.rate_hz, self.start_ns))
             self.get_logger().info(f'sent the paper trajectory ({paper_example.DURATION:g} s at {self.rate_hz:g} '
                                    f'points/s), starting in {self.delay:g} s')
-            self.done = True
+            self.sent_at = time.monotonic()
             return
         elapsed = (now - self.start_ns) * 1e-9
         self.publisher.publish(paper_trajectory_message(self.rate_hz, self.start_ns, max(0.0, elapsed - 0.1),
@@ -70,22 +72,14 @@ def main(args=None):
     parser.add_argument('--rate', type=float, default=100.0, help='points per second (default 100)')
     parser.add_argument('--delay', type=float, default=0.5, help='start this many seconds after sending')
     parser.add_argument('--loop', action='store_true', help='keep the periodic motion going until stopped')
+    parser.add_argument('--subscribers', type=int, default=1, help='wait for this many subscriptions (default 1)')
     options = parser.parse_args(argv[1:])
-    if not options.rate > 0.0 or not options.delay >= 0.0:
-        parser.error('--rate must be positive and --delay not negative')
+    if not options.rate > 0.0 or not options.delay >= 0.0 or options.subscribers < 1:
+        parser.error('--rate must be positive, --delay not negative, --subscribers at least 1')
     rclpy.init(args=args)
-    node = DemoPublisher(options.rate, options.delay, options.loop)
-    try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
-        if node.done:   # give the reliable transport a moment to deliver before leaving
-            for _ in range(5):
-                rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    node = DemoPublisher(options.rate, options.delay, options.loop, options.subscribers)
+    # Once sent, give the reliable transport a moment to deliver before leaving.
+    spin(node, done=lambda: node.sent_at is not None and time.monotonic() > node.sent_at + 0.5)
     return 0
 
 

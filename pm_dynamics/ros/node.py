@@ -22,7 +22,6 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -34,6 +33,7 @@ from ..mechanism import DEFAULT_NODE_NAME, MODELS
 from ..trajectory import Trajectory
 from . import conversions
 from .parameters import configure, declare
+from .spinning import spin
 
 LOG_THROTTLE_S = 1.0
 COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1)
@@ -151,7 +151,7 @@ class DynamicsNode(Node):
                     return f'point {sample}'
                 return f'between points {sample - count} and {sample - count + 1} (t = {probe[sample]:.6g} s)'
             reason = motion_problem(err, where)
-            if self.manipulator.mechanism.constrained and trajectory.degree < 5:
+            if self.manipulator.mechanism.constrained and trajectory.degree < 5 and 'mechanism can make' in reason:
                 reason += ('; this mechanism has fewer than 6 DOF, so motion interpolated from poses (or poses and '
                            'velocities) is in general not one it can make: send velocities and accelerations')
             raise ValueError(reason) from None
@@ -268,18 +268,12 @@ def main(args=None):
     except Exception as err:     # rcl's own parse errors (unreadable --params-file, mixed-type lists, ...)
         print(f'pm_dynamics_node: cannot start: {err}', file=sys.stderr)
         return 1
-    node = None
     try:
         node = DynamicsNode()
-        rclpy.spin(node)
     except ConfigError:          # the node logged it, naming the parameter
-        return 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
         rclpy.try_shutdown()
+        return 1
+    spin(node)
     return 0
 
 
