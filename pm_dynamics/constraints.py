@@ -10,10 +10,13 @@ is one condition
     cdot . (omega_i - omega_b) + c . (epsilon_i - epsilon_b) = 0,         (acceleration, its time derivative)
 
 with omega_i, epsilon_i the true (improved-model) limb motion. One condition per limb fixes the spin (the
-improved model's s); the others constrain the platform. As linear forms in the twist V they are the limbs'
-constraint wrenches zeta (rows of Z): zeta . V = J_omega_i^T c . V - beta_c omega . c. The allowed twists
-are null(Z), of dimension n (the actuators) away from singularities; differentiating zeta . V = 0 gives
-the affine acceptance set of accelerations, which the second condition checks (paper Eq. 48).
+improved model's s): omega_i satisfies it for every twist, so it constrains nothing and is left out. The
+others constrain the platform. As linear forms in the twist V they are the limbs' constraint wrenches
+zeta (rows of Z): zeta . V = J_omega_i^T c . V - beta_c omega . c. The allowed twists are null(Z), of
+dimension n (the actuators) away from singularities; differentiating zeta . V = 0 gives the affine
+acceptance set of accelerations, which the second condition checks (paper Eq. 48).
+
+The normals are computed by NormalGroup (one kind, axes on one body) and then handled together, (3, K, N).
 """
 
 from dataclasses import dataclass
@@ -27,6 +30,17 @@ KIND_NORMAL, KIND_AXIS_CROSS, KIND_FIXED = 0, 1, 2   # c = k u - w_i,  c = u x w
 
 
 @dataclass(frozen=True)
+class NormalGroup:
+    """Constraint normals of one kind, their axes u all fixed on the base or all on the platform."""
+
+    kind: int
+    on_platform: bool      # u is platform-fixed: u = R axis, udot = omega x u (else base-fixed, udot = 0)
+    is_spin_axis: bool     # every u is its limb's spin axis (an R fixing the spin): the limb pose has it
+    limbs: object          # the normals' limbs (see _rows)
+    axis: np.ndarray       # u: (3, K) in {m} if on_platform, else (3, K, 1) in {B}
+
+
+@dataclass(frozen=True)
 class JointSet:
     """Joints with an axis (U, R, welded P) over all limbs, and the constraint normals they contribute."""
 
@@ -37,19 +51,21 @@ class JointSet:
     joint_axis_platform: np.ndarray
     joint_at_platform: np.ndarray  # bool: the joint is at the platform end
     joint_fixes_spin: np.ndarray   # bool: the joint whose axis fixes the limb's spin (kinematics.LimbGeometry)
-    # Constraint normals of the limbs with fewer than 6 DOF: (K,), kinds and betas (K, 1), axes as above.
-    normal_limb: np.ndarray
-    normal_kind: np.ndarray
-    normal_axis_base: np.ndarray
-    normal_axis_platform: np.ndarray
-    normal_beta: np.ndarray       # 1.0: relative to the platform
+    # The other joints (not fixing a spin) are all at the platform: platform-fixed axes (3, m), limbs' rows.
+    other_axis: np.ndarray
+    other_rows: object
+    # Constraint normals of the limbs with fewer than 6 DOF, group after group (K in all).
+    groups: tuple
+    normal_rows: object            # the limb of each normal (see _rows)
+    normal_beta: object            # beta_c (K, 1), or one float for all: 1.0 relative to the platform, 0.0 the base
+    normal_spin_beta: np.ndarray   # spin_on_platform of the normals' limbs (K, 1), None when all 0
 
     @property
     def has_constraints(self):
-        return self.normal_limb.size > 0
+        return len(self.groups) > 0
 
     @classmethod
-    def from_mechanism(cls, mechanism):
+    def from_mechanism(cls, mechanism, geometry):
         joints, normals = [], []
         for i, limb in enumerate(mechanism.limbs):
             for at_platform, kind, axis in ((False, limb.base_joint, limb.base_axis),
@@ -62,86 +78,152 @@ class JointSet:
                 joints.append((i, kind, base_axis, platform_axis, at_platform, fixes_spin))
                 if limb.dof == 6:
                     continue   # its only condition fixes the spin: nothing left to constrain
-                beta = 1.0 if at_platform else 0.0
-                if kind in 'UR':
-                    normals.append((i, KIND_NORMAL, base_axis, platform_axis, beta))
+                # (kind, axis on the platform, axis is the spin axis, beta_c, limb, axis)
+                if kind in 'UR' and not fixes_spin:
+                    normals.append((KIND_NORMAL, at_platform, False, float(at_platform), i, axis))
                 if kind == 'R':
-                    normals.append((i, KIND_AXIS_CROSS, base_axis, platform_axis, beta))
+                    normals.append((KIND_AXIS_CROSS, at_platform, fixes_spin, float(at_platform), i, axis))
                 if kind == 'W':
-                    normals += [(i, KIND_FIXED, unit, np.zeros(3), 1.0) for unit in np.eye(3)]
+                    normals += [(KIND_FIXED, False, False, 1.0, i, unit) for unit in np.eye(3)]
+        groups, ordered = [], []
+        for key in sorted({normal[:3] for normal in normals}):
+            members = [normal for normal in normals if normal[:3] == key]
+            axis = np.array([normal[5] for normal in members]).T
+            groups.append(NormalGroup(kind=key[0], on_platform=key[1], is_spin_axis=key[2],
+                                      limbs=_rows(np.array([normal[4] for normal in members])),
+                                      axis=axis if key[1] else axis[:, :, None]))
+            ordered += members
+        normal_limb = np.array([normal[4] for normal in ordered], int)
+        beta = np.array([[normal[3]] for normal in ordered])
+        spin_beta = geometry.spin_on_platform[normal_limb]
+        limb, kind, base_axis, platform_axis, at_platform, fixes_spin = (list(field) for field in zip(*joints)) \
+            if joints else ([], [], np.zeros((0, 3)), np.zeros((0, 3)), [], [])
+        limb, fixes_spin = np.array(limb, int), np.array(fixes_spin, bool)
+        other = ~fixes_spin
+        return cls(joint_limb=limb, joint_kind=np.array(kind, dtype='<U1')[:, None],
+                   joint_axis_base=np.array(base_axis).reshape(-1, 3).T[:, :, None],
+                   joint_axis_platform=np.array(platform_axis).reshape(-1, 3).T,
+                   joint_at_platform=np.array(at_platform, bool), joint_fixes_spin=fixes_spin,
+                   other_axis=np.array(platform_axis).reshape(-1, 3).T[:, other],
+                   other_rows=_rows(limb[other]) if other.any() else None,
+                   groups=tuple(groups), normal_rows=_rows(normal_limb) if normals else None,
+                   normal_beta=float(beta[0, 0]) if normals and (beta == beta[0, 0]).all() else beta,
+                   normal_spin_beta=spin_beta if spin_beta.any() else None)
 
-        def columns(rows, width):
-            if not rows:
-                return [np.zeros(0, int), np.zeros(0, object), np.zeros((3, 0)), np.zeros((3, 0))] + \
-                    [np.zeros(0)] * (width - 4)
-            fields = list(zip(*rows))
-            return [np.array(fields[0]), np.array(fields[1]), np.array(fields[2]).T, np.array(fields[3]).T] + \
-                [np.array(field) for field in fields[4:]]
 
-        j = columns(joints, 6)
-        k = columns(normals, 5)
-        return cls(joint_limb=j[0], joint_kind=j[1][:, None], joint_axis_base=j[2][:, :, None],
-                   joint_axis_platform=j[3], joint_at_platform=j[4].astype(bool), joint_fixes_spin=j[5].astype(bool),
-                   normal_limb=k[0], normal_kind=k[1][:, None].astype(int), normal_axis_base=k[2][:, :, None],
-                   normal_axis_platform=k[3], normal_beta=k[4][:, None].astype(float))
+def _rows(limbs):
+    """An index for the limbs axis: a slice (a view, broadcasting over repeats) when ``limbs`` is one limb
+    repeated or consecutive limbs, else the index array (see take)."""
+    if (limbs == limbs[0]).all():
+        return slice(int(limbs[0]), int(limbs[0]) + 1)
+    if np.array_equal(limbs, np.arange(limbs[0], limbs[0] + limbs.size)):
+        return slice(int(limbs[0]), int(limbs[0]) + limbs.size)
+    return limbs
+
+
+def take(array, rows, axis=1):
+    """array[:, rows] (axis 1) or array[rows] (axis 0) for a slice or an index array from _rows."""
+    if isinstance(rows, slice):
+        return array[(slice(None),) * axis + (rows,)]
+    return array.take(rows, axis)
 
 
 def joint_axis_alignment(joints, R, pose):
-    """k_j = u_j . w_i for every joint with an axis (n_j, N): U near +-1 is gimbal lock, an R axis must stay
-    perpendicular to its limb (k = 0), a welded piston must lie along its platform-fixed axis (k = 1).
-    The spin-fixing joints' k is the limb pose's spin_k already."""
-    spin_k = np.broadcast_to(pose.spin_k, pose.L.shape)[joints.joint_limb]
-    if joints.joint_fixes_spin.all():
-        return spin_k
-    u = joints.joint_axis_base + rotate_constant(R, joints.joint_axis_platform)
-    return np.where(joints.joint_fixes_spin[:, None], spin_k, dot(u, pose.w[:, joints.joint_limb]))
+    """k_j = u_j . w_i (m, N) for the joints with an axis that do not fix their limb's spin (for those, k is
+    the limb pose's spin_k): an R axis must stay perpendicular to its limb (k = 0), a U away from gimbal lock
+    (k = +-1), a welded piston along its platform-fixed axis (k = 1). None when there are no such joints."""
+    if joints.other_rows is None:
+        return None
+    return dot(rotate_constant(R, joints.other_axis), take(pose.w, joints.other_rows))
 
 
-@dataclass
-class ConstraintNormals:
-    c: np.ndarray       # (3, K, N)
-    cdot: np.ndarray    # (3, K, N)
+def joint_alignment_by_joint(joints, pose, other_k):
+    """k per joint (n_j, N), in the order of the joint_* fields: spin_k, or other_k (joint_axis_alignment)."""
+    k = pose.spin_k.take(joints.joint_limb, 0)
+    if other_k is not None:
+        k[~joints.joint_fixes_spin] = other_k
+    return k
+
+
+def group_normals(group, R, pose, vel, omega):
+    """The normals c and their rates cdot (3, K, N) of one group, in the base frame; cdot None where it is 0.
+
+        c = k u - w_i:  cdot = kdot u + k udot - wdot,  kdot = udot . w_i + u . wdot;
+        c = u x w_i:    cdot = udot x w_i + u x wdot;
+        c = u:          cdot = udot = 0 (base axes).
+    """
+    if group.kind == KIND_FIXED:
+        return group.axis, None
+    w, wdot = take(pose.w, group.limbs), take(vel.wdot, group.limbs)
+    if group.is_spin_axis:   # the limb motion has u and, if platform-fixed, udot = omega x u already
+        u = take(pose.spin_axis, group.limbs)
+        udot = take(vel.spin_axis_rate, group.limbs) if group.on_platform else None
+    elif group.on_platform:
+        u = rotate_constant(R, group.axis)
+        udot = cross(omega, u)
+    else:
+        u = group.axis
+    if group.kind == KIND_NORMAL:
+        k = dot(u, w)
+        if group.on_platform:
+            return k * u - w, (dot(udot, w) + dot(u, wdot)) * u + k * udot - wdot
+        return k * u - w, dot(u, wdot) * u - wdot
+    if group.on_platform:
+        return cross(u, w), cross(udot, w) + cross(u, wdot)
+    return cross(u, w), cross(u, wdot)
 
 
 def constraint_normals(joints, R, pose, vel, omega):
-    """The normals c (and their rates cdot) of the constrained limbs' joints, in the base frame."""
-    idx = joints.normal_limb
-    w, wdot = pose.w[:, idx], vel.wdot[:, idx]
-    rotated = rotate_constant(R, joints.normal_axis_platform)
-    u = joints.normal_axis_base + rotated
-    udot = cross(omega, rotated)
-    k = dot(u, w)
-    kdot = dot(udot, w) + dot(u, wdot)
-    kind = joints.normal_kind
-    c = np.where(kind == KIND_NORMAL, k * u - w, np.where(kind == KIND_AXIS_CROSS, cross(u, w), u))
-    cdot = np.where(kind == KIND_NORMAL, kdot * u + k * udot - wdot,
-                    np.where(kind == KIND_AXIS_CROSS, cross(udot, w) + cross(u, wdot), udot))
-    return ConstraintNormals(c=c, cdot=cdot)
+    """c and cdot (3, K, N) of every constraint normal, group after group (group_normals)."""
+    parts = [group_normals(group, R, pose, vel, omega) for group in joints.groups]
+    if len(parts) == 1:
+        c, cdot = parts[0]
+        return c, (np.zeros(c.shape) if cdot is None else cdot)
+    samples = pose.w.shape[-1]
+
+    def full(value, like):
+        if value is None:
+            return np.zeros(like.shape[:2] + (samples,))
+        return value if value.shape[-1] == samples else np.repeat(value, samples, -1)
+
+    return (np.concatenate([full(c, c) for c, _ in parts], 1),
+            np.concatenate([full(cdot, c) for c, cdot in parts], 1))
 
 
-def constraint_wrenches(joints, geometry, pose, normals):
+def constraint_wrenches(joints, pose, c):
     """Z (N, K, 6): rows zeta = [y; e x y + m - beta_c c] with (y, m) = J_omega_i^T c of the true (improved)
     limb model, so that zeta . V = c . (omega_i - omega_b)."""
-    idx = joints.normal_limb
-    u = np.broadcast_to(pose.spin_axis, pose.w.shape)[:, idx]
-    k, gain = (np.broadcast_to(x, pose.L.shape)[idx] for x in (pose.spin_k, pose.spin_gain))
-    y, m = omega_jacobian_transpose(normals.c, pose.w[:, idx], pose.e[:, idx], pose.L[idx], u, k, gain,
-                                    geometry.spin_on_platform[idx])
-    moment = cross(pose.e[:, idx], y) + m - joints.normal_beta * normals.c
-    return np.concatenate([y, moment], axis=0).transpose(2, 1, 0)
+    rows = joints.normal_rows
+    e = take(pose.e, rows)
+    y, m = omega_jacobian_transpose(c, take(pose.w, rows), e, take(pose.L, rows, 0), take(pose.spin_axis, rows),
+                                    take(pose.spin_k, rows, 0), take(pose.spin_gain, rows, 0),
+                                    joints.normal_spin_beta)
+    moment = cross(e, y)
+    if m is not None:
+        moment += m
+    beta = joints.normal_beta
+    if not isinstance(beta, float):
+        moment -= beta * c
+    elif beta:
+        moment -= c
+    return np.concatenate([y, moment]).transpose(2, 1, 0)
 
 
-def velocity_residual(joints, normals, vel, omega):
-    """c . (omega_i - omega_b) per normal (K, N): zero for a twist the mechanism can make."""
-    return dot(normals.c, vel.omega[:, joints.normal_limb] - joints.normal_beta * omega)
+def velocity_residual(Z, twist):
+    """c . (omega_i - omega_b) = zeta . V per normal (K, N): zero for a twist the mechanism can make; twist (6, N)."""
+    return (Z @ twist.T[:, :, None])[..., 0].T
 
 
-def acceleration_residual(joints, normals, vel, acc, omega, epsilon):
+def acceleration_residual(joints, c, cdot, vel, acc, omega, epsilon):
     """cdot . (omega_i - omega_b) + c . (epsilon_i - epsilon_b) per normal (K, N): zero for an admissible
     acceleration (the time derivative of the velocity condition)."""
-    idx, beta = joints.normal_limb, joints.normal_beta
-    return (dot(normals.cdot, vel.omega[:, idx] - beta * omega)
-            + dot(normals.c, acc.epsilon[:, idx] - beta * epsilon))
+    rows, beta = joints.normal_rows, joints.normal_beta
+    omega_i, epsilon_i = take(vel.omega, rows), take(acc.epsilon, rows)
+    if not isinstance(beta, float):
+        omega_i, epsilon_i = omega_i - beta * omega, epsilon_i - beta * epsilon
+    elif beta:
+        omega_i, epsilon_i = omega_i - omega, epsilon_i - epsilon
+    return dot(cdot, omega_i) + dot(c, epsilon_i)
 
 
 def admissible_twist_basis(Z, dof):

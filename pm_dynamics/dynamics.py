@@ -19,54 +19,75 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kinematics import omega_jacobian_transpose
-from .vec3 import cross, dot, matvec
+# numpy's stacked LAPACK kernels: np.linalg.solve and det minus their per-call Python checks, which cost as much
+# as the factorization on one sample (numpy.linalg._umath_linalg, numpy >= 1.8). Under the solver's errstate a
+# singular matrix gives NaN, not LinAlgError.
+from numpy.linalg._umath_linalg import det as _det, solve as _solve
+
+from .kinematics import limb_is_axisymmetric, omega_jacobian_transpose
+from .vec3 import apply_constant, cross, matvec, rotate, rotate_back
 
 
 @dataclass(frozen=True)
 class InertialParameters:
+    """Mass properties, per-limb ones as (3, n, 1) (repeated over the components: for one sample a product
+    with a limb vector (3, n, 1) then needs no broadcasting)."""
+
     platform_mass: float
-    platform_inertia: np.ndarray   # (3, 3, 1), platform frame, about the COM
-    cylinder_mass: np.ndarray      # (n, 1)
-    piston_mass: np.ndarray        # (n, 1)
-    cylinder_com: np.ndarray       # l_ci (n, 1), from a_i
-    piston_com: np.ndarray         # l_pi (n, 1), from b_i
+    platform_inertia: np.ndarray   # (3, 3), platform frame, about the COM
+    platform_com_offset: bool      # the platform's COM is not at o' (r x f matters)
+    cylinder_mass: np.ndarray      # (3, n, 1)
+    piston_mass: np.ndarray        # (3, n, 1)
+    cylinder_com: np.ndarray       # l_ci (3, n, 1), from a_i
+    piston_com: np.ndarray         # l_pi (3, n, 1), from b_i
     limb_inertia: np.ndarray       # (3, 3, n, 1): cylinder + piston about their COMs, limb frame
     limb_principal: np.ndarray     # (3, n, 1): its diagonal, or None when some limb has products of inertia
+    limb_transverse: np.ndarray    # (3, n, 1): A = Ixx = Iyy when the limbs are axisymmetric (else None)
+    limb_axial: np.ndarray         # (3, n, 1): C = Izz, likewise
 
     @classmethod
     def from_mechanism(cls, mechanism):
         limbs = mechanism.limbs
+
+        def per_limb(values):
+            return np.repeat(np.array(values, dtype=float)[None, :, None], 3, axis=0)
+
         # Cylinder and piston turn together (same omega_i, same frame), so their rotational terms add up.
         limb_inertia = np.array([limb.cylinder.inertia + limb.piston.inertia for limb in limbs])
+        axisymmetric = all(limb_is_axisymmetric(limb) for limb in limbs)
         return cls(platform_mass=mechanism.platform.mass,
-                   platform_inertia=mechanism.platform.inertia[:, :, None],
-                   cylinder_mass=np.array([[limb.cylinder.mass] for limb in limbs]),
-                   piston_mass=np.array([[limb.piston.mass] for limb in limbs]),
-                   cylinder_com=np.array([[limb.cylinder.com_distance] for limb in limbs]),
-                   piston_com=np.array([[limb.piston.com_distance] for limb in limbs]),
+                   platform_inertia=mechanism.platform.inertia,
+                   platform_com_offset=bool(np.any(mechanism.platform.com)),
+                   cylinder_mass=per_limb([limb.cylinder.mass for limb in limbs]),
+                   piston_mass=per_limb([limb.piston.mass for limb in limbs]),
+                   cylinder_com=per_limb([limb.cylinder.com_distance for limb in limbs]),
+                   piston_com=per_limb([limb.piston.com_distance for limb in limbs]),
                    limb_inertia=limb_inertia.transpose(1, 2, 0)[:, :, :, None],
                    limb_principal=(np.einsum('nii->in', limb_inertia)[:, :, None]
                                    if all(np.count_nonzero(I - np.diag(np.diag(I))) == 0 for I in limb_inertia)
-                                   else None))
+                                   else None),
+                   limb_transverse=per_limb(limb_inertia[:, 0, 0]) if axisymmetric else None,
+                   limb_axial=per_limb(limb_inertia[:, 2, 2]) if axisymmetric else None)
 
 
-def rigid_body_torque(inertia, omega, epsilon, principal=None):
-    """I eps + omega x (I omega): the torque a body needs about its COM (Euler), in the inertia's frame.
+def rigid_body_torque(omega, I_omega, I_epsilon):
+    """I eps + omega x (I omega): the torque a body needs about its COM (Euler), all in one frame."""
+    return I_epsilon + cross(omega, I_omega)
 
-    ``principal``: the diagonal of I when I is diagonal in that frame (then products replace matvecs).
+
+def platform_wrench(params, R, r, rates, a_c, gravity):
+    """[f; tau + r x f] at o' (6, N): the platform's need with r = R c its COM from o', f = m (a_c - g).
+
+    Euler's equation in {m}, where the inertia I_m is constant: tau = R (I_m eps_m + omega_m x I_m omega_m)
+    with omega_m = R^T omega, eps_m = R^T eps; ``rates`` (3, 2, N) holds omega and eps.
     """
-    if principal is not None:
-        return principal * epsilon + cross(omega, principal * omega)
-    return matvec(inertia, epsilon) + cross(omega, matvec(inertia, omega))
-
-
-def platform_wrench(params, R, r, omega, a_c, epsilon, gravity):
-    """[f; tau + r x f] at o' (6, N): the platform's need with r = R c its COM from o', f = m (a_c - g)."""
     force = params.platform_mass * (a_c - gravity)
-    inertia = np.einsum('iaN,ab,jbN->ijN', R, params.platform_inertia[:, :, 0], R)   # R I R^T, base frame
-    torque = rigid_body_torque(inertia, omega, epsilon)
-    return np.concatenate([force, torque + cross(r, force)])
+    body_rates = rotate_back(R, rates)                                  # omega_m, eps_m
+    I_omega, I_epsilon = apply_constant(params.platform_inertia, body_rates).transpose(1, 0, 2)
+    torque = rotate(R, rigid_body_torque(body_rates[:, 0], I_omega, I_epsilon))
+    if params.platform_com_offset:
+        torque += cross(r, force)
+    return np.concatenate([force, torque])
 
 
 def limb_wrench(params, pose, vel, acc, gravity, spin_on_platform, model):
@@ -76,28 +97,40 @@ def limb_wrench(params, pose, vel, acc, gravity, spin_on_platform, model):
     one of them pairs with omega_perp through (w_i x f): it joins the torque in J_omega^T.
     """
     w, e, L = pose.w, pose.e, pose.L
-    if model == 'improved':
-        omega, epsilon, spin = vel.omega, acc.epsilon, (pose.spin_axis, pose.spin_k, pose.spin_gain, spin_on_platform)
+    improved = model == 'improved'
+    if improved:
+        beta = spin_on_platform if spin_on_platform.any() else None
+        spin = (pose.spin_axis, pose.spin_k, pose.spin_gain, beta)
     else:
-        omega, epsilon, spin = vel.omega_perp, acc.epsilon_perp, ()
+        spin = ()
     if pose.frame is None:
         # Inertia symmetric about w_i: I = A (1 - w w^T) + C w w^T in the base frame, so that
-        # I eps + omega x I omega = A eps + (C - A) ((w . eps) w + (w . omega) wdot), as omega x w_i = wdot.
-        A, C = params.limb_principal[0], params.limb_principal[2]
-        torque = A * epsilon + (C - A) * (dot(w, epsilon) * w + dot(w, omega) * vel.wdot)
+        # I eps + omega x I omega = A eps + (C - A) ((w . eps) w + (w . omega) wdot), as omega x w_i = wdot;
+        # w . omega_i = s and w . epsilon_i = sdot (both 0 in the classical model), so with
+        # epsilon_i = epsilon_perp + (sdot w + s wdot) the torque is A epsilon_perp + C (sdot w + s wdot).
+        torque = params.limb_transverse * acc.epsilon_perp
+        if improved:
+            torque += params.limb_axial * acc.epsilon_spin
     else:
+        omega, epsilon = (vel.omega, acc.epsilon) if improved else (vel.omega_perp, acc.epsilon_perp)
         frame = pose.frame                            # (axis, component, n, N)
         to_limb = 'aimN,imN->amN'
-        torque_l = rigid_body_torque(params.limb_inertia, np.einsum(to_limb, frame, omega),
-                                     np.einsum(to_limb, frame, epsilon), params.limb_principal)
+        omega_l, epsilon_l = np.einsum(to_limb, frame, omega), np.einsum(to_limb, frame, epsilon)
+        if params.limb_principal is None:
+            I_omega, I_epsilon = matvec(params.limb_inertia, omega_l), matvec(params.limb_inertia, epsilon_l)
+        else:   # diagonal in the limb frame: products replace matvecs
+            I_omega, I_epsilon = params.limb_principal * omega_l, params.limb_principal * epsilon_l
+        torque_l = rigid_body_torque(omega_l, I_omega, I_epsilon)
         torque = np.einsum('aimN,amN->imN', frame, torque_l)
     f_cylinder = params.cylinder_mass * (params.cylinder_com * acc.wddot - gravity)
     f_piston = params.piston_mass * (acc.a_b - params.piston_com * acc.wddot - gravity)
     tau = torque + cross(w, params.cylinder_com * f_cylinder - params.piston_com * f_piston)
     y, m = omega_jacobian_transpose(tau, w, e, L, *spin)
     force = y + f_piston
-    moment = cross(e, force) + m
-    return np.concatenate([force.sum(1), moment.sum(1)])
+    moment = cross(e, force)
+    if m is not None:
+        moment += m
+    return np.add.reduce(np.concatenate([force, moment]), 1)
 
 
 def actuator_jacobian(pose):
@@ -112,25 +145,18 @@ class ActuatorSolve:
 
 
 def actuator_forces(J_m, Z, W):
-    """Solve J_m^T F + Z^T lambda = W for F (N, n); W (6, N) or (B, 6, N) for several right-hand sides.
+    """Solve J_m^T F + Z^T lambda = W for F (N, n); W (6, N).
 
     ``regularity`` is |det J_m| / prod |rows| (6-DOF), or sqrt(det M / prod diag M) for
-    M = J_m^T J_m + Z^T Z: scale-free, 1 for orthogonal rows, 0 exactly at a singularity.
+    M = J_m^T J_m + Z^T Z: scale-free, 1 for orthogonal rows, 0 exactly at a singularity (where the
+    solution is NaN; the caller reports the sample).
     """
-    rhs = W.swapaxes(-2, -1)[..., None]                # (..., N, 6, 1)
+    rhs = W.T[:, :, None]                                    # (N, 6, 1)
     if Z is None:
         A = J_m.transpose(0, 2, 1)
-        regularity = np.abs(np.linalg.det(A)) / np.prod(np.sqrt((J_m * J_m).sum(-1)), axis=-1)
-        return ActuatorSolve(forces=_solve(A, rhs, regularity)[..., 0], regularity=regularity)
+        rows = np.sqrt(np.multiply.reduce(np.add.reduce(J_m * J_m, -1), -1))    # prod |rows|
+        regularity = np.abs(_det(A)) / rows
+        return ActuatorSolve(_solve(A, rhs)[..., 0], regularity)
     M = J_m.transpose(0, 2, 1) @ J_m + Z.transpose(0, 2, 1) @ Z
-    diagonal = np.einsum('nii->ni', M)
-    regularity = np.sqrt(np.clip(np.linalg.det(M) / np.prod(diagonal, axis=-1), 0.0, None))
-    return ActuatorSolve(forces=(J_m @ _solve(M, rhs, regularity))[..., 0], regularity=regularity)
-
-
-def _solve(A, rhs, regularity):
-    """np.linalg.solve, with exactly singular matrices (regularity 0, reported by the caller) replaced by I."""
-    try:
-        return np.linalg.solve(A, rhs)
-    except np.linalg.LinAlgError:
-        return np.linalg.solve(np.where((regularity > 0.0)[:, None, None], A, np.eye(A.shape[-1])), rhs)
+    regularity = np.sqrt(np.maximum(_det(M) / np.multiply.reduce(M.diagonal(0, 1, 2), -1), 0.0))
+    return ActuatorSolve((J_m @ _solve(M, rhs))[..., 0], regularity)

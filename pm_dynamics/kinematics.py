@@ -30,16 +30,17 @@ class LimbGeometry:
     """Per-limb constants of a mechanism, laid out for the vectorized kinematics: (3, n, 1) or (n, 1).
 
     Platform-fixed vectors are stacked in ``platform_vectors`` (3, M) = [b_i^m | the platform's COM |
-    spin axes of ``spin_limbs`` | frame axes of ``frame_limbs``] so that one product rotates them all.
+    the spin axes (if some limb's is platform-fixed) | the frame axes (if some limb's is platform-fixed)]
+    so that one product rotates them all; a limb whose axis is fixed on the other body has a zero column.
     """
 
     base_points: np.ndarray          # a_i (3, n, 1)
     platform_vectors: np.ndarray     # (3, M)
-    spin_limbs: np.ndarray           # limbs whose spin is fixed by a platform joint with an axis
-    frame_limbs: np.ndarray          # limbs whose frame axis is platform-fixed
-    spin_axis_base: np.ndarray       # u of a base joint fixing the spin (3, n, 1); zero otherwise
+    spin_axis_base: np.ndarray       # u of a base joint fixing the spin (3, n, 1); None if there is none
+    spin_columns: slice              # the spin axes fixed on the platform in platform_vectors, or None
     spin_on_platform: np.ndarray     # 1.0 where the spin is fixed relative to the platform (n, 1)
-    frame_axis_base: np.ndarray      # base-fixed vector c giving the limb frame's x axis (3, n, 1)
+    frame_axis_base: np.ndarray      # base-fixed vector c giving the limb frame's x axis (3, n, 1), or None
+    frame_columns: slice             # the platform-fixed ones in platform_vectors, or None
     frame_by_cross: np.ndarray       # (n, 1) bool: x_i = unit(c x w_i) (U joints), else unit(c - (c.w) w)
     frame_free: np.ndarray           # (n, 1) bool: SPS, no joint axis: any x_i perpendicular to w_i
     platform_spin: bool              # some limb's spin is fixed relative to the platform
@@ -76,18 +77,27 @@ class LimbGeometry:
                 frame_plat[:, i] = _perpendicular(limb.platform_axis)
             else:
                 free[i] = True
-        spin_limbs = np.flatnonzero(np.abs(spin_plat).sum(0))
         # Limbs symmetric about their axis (Ixx = Iyy, no products) need no frame: see dynamics.limb_wrench.
         needs_frame = not all(limb_is_axisymmetric(limb) for limb in limbs)
-        frame_limbs = np.flatnonzero(np.abs(frame_plat).sum(0)) if needs_frame else np.zeros(0, int)
-        bm = np.array([limb.platform_point for limb in limbs]).T
-        com = mechanism.platform.com[:, None]
+        columns = [np.array([limb.platform_point for limb in limbs]).T, mechanism.platform.com[:, None]]
+        spin_columns = _append_columns(columns, spin_plat)
+        frame_columns = _append_columns(columns, frame_plat) if needs_frame else None
         return cls(base_points=np.array([limb.base_point for limb in limbs]).T[:, :, None],
-                   platform_vectors=np.concatenate([bm, com, spin_plat[:, spin_limbs], frame_plat[:, frame_limbs]], 1),
-                   spin_limbs=spin_limbs, frame_limbs=frame_limbs,
-                   spin_axis_base=spin_base[:, :, None], spin_on_platform=on_platform[:, None],
-                   frame_axis_base=frame_base[:, :, None], frame_by_cross=by_cross[:, None],
-                   frame_free=free[:, None], platform_spin=bool(on_platform.any()), needs_frame=needs_frame)
+                   platform_vectors=np.concatenate(columns, 1),
+                   spin_axis_base=spin_base[:, :, None] if spin_base.any() else None, spin_columns=spin_columns,
+                   spin_on_platform=on_platform[:, None],
+                   frame_axis_base=frame_base[:, :, None] if frame_base.any() else None, frame_columns=frame_columns,
+                   frame_by_cross=by_cross[:, None], frame_free=free[:, None],
+                   platform_spin=bool(on_platform.any()), needs_frame=needs_frame)
+
+
+def _append_columns(columns, vectors):
+    """Append ``vectors`` (3, n) to the platform-fixed columns unless all zero; their slice, or None."""
+    if not vectors.any():
+        return None
+    start = sum(block.shape[1] for block in columns)
+    columns.append(vectors)
+    return slice(start, start + vectors.shape[1])
 
 
 @dataclass
@@ -112,15 +122,28 @@ def limb_pose(geometry, p, R):
     n = geometry.n
     rotated = rotate_constant(R, geometry.platform_vectors)
     e = rotated[:, :n]
-    d = p + e - geometry.base_points
+    d = e + (p - geometry.base_points)
     L = norm(d)
     w = d / L
-    spin_end = n + 1 + geometry.spin_limbs.size
-    u = _add_platform_part(geometry.spin_axis_base, geometry.spin_limbs, rotated[:, n + 1:spin_end])
-    c = _add_platform_part(geometry.frame_axis_base, geometry.frame_limbs, rotated[:, spin_end:])
-    k = dot(u, w)
-    return LimbPose(points=rotated[:, :n + 1], e=e, w=w, L=L, spin_axis=u, spin_k=k, spin_gain=1.0 / (1.0 - k * k),
-                    frame=limb_frame(geometry, w, c) if geometry.needs_frame else None)
+    u = _fixed_axes(geometry.spin_axis_base, rotated, geometry.spin_columns)
+    if u is None:   # no joint fixes any spin (SPS limbs): u = 0, k = 0
+        u, k = np.zeros((3, n, 1)), np.zeros(L.shape)
+    else:
+        k = dot(u, w)
+    frame = None
+    if geometry.needs_frame:
+        c = _fixed_axes(geometry.frame_axis_base, rotated, geometry.frame_columns)
+        frame = limb_frame(geometry, w, np.zeros((3, n, 1)) if c is None else c)
+    return LimbPose(rotated[:, :n + 1], e, w, L, u, k, 1.0 / (1.0 - k * k), frame)
+
+
+def _fixed_axes(base_part, rotated, columns):
+    """Axes fixed on the base (3, n, 1) or on the platform (rotated[:, columns]), zero where the other; None: all zero."""
+    if columns is None:
+        return base_part
+    if base_part is None:
+        return rotated[:, columns]
+    return base_part + rotated[:, columns]
 
 
 def _perpendicular(axis):
@@ -136,17 +159,6 @@ def limb_is_axisymmetric(limb):
     scale = max(abs(inertia).max(), 1e-300)
     return (abs(inertia[0, 0] - inertia[1, 1]) <= 1e-12 * scale
             and abs(inertia[0, 1]) + abs(inertia[0, 2]) + abs(inertia[1, 2]) <= 1e-12 * scale)
-
-
-def _add_platform_part(base_part, limbs, rotated):
-    """Base-fixed vectors (3, n, 1) plus the rotated platform-fixed ones of ``limbs``: (3, n, N)."""
-    if limbs.size == 0:
-        return base_part
-    if limbs.size == base_part.shape[1]:
-        return base_part + rotated
-    total = np.repeat(base_part, rotated.shape[-1], axis=-1)
-    total[:, limbs] += rotated
-    return total
 
 
 def limb_frame(geometry, w, c):
@@ -179,29 +191,40 @@ class LimbVelocity:
     v_com: np.ndarray       # velocity of the platform's COM (3, N)
     v_b: np.ndarray         # velocity of b_i
     Ldot: np.ndarray        # limb length rate
-    omega_perp: np.ndarray  # limb angular velocity perpendicular to the limb
     wdot: np.ndarray        # d w_i / dt = omega_perp x w_i
+    omega_perp: np.ndarray  # limb angular velocity perpendicular to the limb
+    spin_h: np.ndarray      # h = u . (omega_perp - omega_b), reused by the acceleration
     spin: np.ndarray        # s = omega_i . w_i (improved model)
     omega: np.ndarray       # improved limb angular velocity omega_perp + s w_i
+    omega_b: np.ndarray     # omega_b, angular velocity of the body fixing the spin; None: the base for all
+    relative: np.ndarray    # omega_perp - omega_b (None with omega_b)
+    spin_axis_rate: np.ndarray  # udot = omega_b x u (None with omega_b)
 
 
 def limb_velocity(geometry, pose, v, omega):
-    """Limb rates and angular velocity of the improved model (models.md; paper Eqs. 9-11, 20, 23, 31)."""
-    n = geometry.n
+    """Limb rates and angular velocity of the improved model (models.md; paper Eqs. 9-11, 20, 23, 31).
+
+    With v_b = L_i wdot + Ldot w_i:  wdot = (v_b - Ldot w_i) / L,  omega_perp = w_i x wdot (= (w_i x v_b) / L).
+    """
+    n, w, k = geometry.n, pose.w, pose.spin_k
     omega_x_points = cross(omega, pose.points)
     v_points = v + omega_x_points
     v_b = v_points[:, :n]
-    Ldot = dot(pose.w, v_b)
-    omega_perp = cross(pose.w, v_b) / pose.L
-    wdot = (v_b - Ldot * pose.w) / pose.L
-    k = pose.spin_k
+    Ldot = dot(w, v_b)
+    wdot = (v_b - Ldot * w) / pose.L
+    omega_perp = cross(w, wdot)
     if geometry.platform_spin:
         omega_b = geometry.spin_on_platform * omega
-        spin = (dot(omega_b, pose.w) + k * dot(pose.spin_axis, omega_perp - omega_b)) * pose.spin_gain
+        relative = omega_perp - omega_b
+        h = dot(pose.spin_axis, relative)
+        spin = (dot(omega_b, w) + k * h) * pose.spin_gain
+        udot = cross(omega_b, pose.spin_axis)
     else:   # every spin is fixed on the base: omega_b = 0
-        spin = k * dot(pose.spin_axis, omega_perp) * pose.spin_gain
-    return LimbVelocity(omega_x_points=omega_x_points, v_com=v_points[:, n], v_b=v_b, Ldot=Ldot, omega_perp=omega_perp, wdot=wdot, spin=spin,
-                        omega=omega_perp + spin * pose.w)
+        omega_b = relative = udot = None
+        h = dot(pose.spin_axis, omega_perp)
+        spin = k * h * pose.spin_gain
+    return LimbVelocity(omega_x_points, v_points[:, n], v_b, Ldot, wdot, omega_perp, h, spin, omega_perp + spin * w,
+                        omega_b, relative, udot)
 
 
 @dataclass
@@ -209,17 +232,17 @@ class LimbAcceleration:
     a_com: np.ndarray        # acceleration of the platform's COM (3, N)
     a_b: np.ndarray          # acceleration of b_i
     Lddot: np.ndarray        # limb length acceleration
-    epsilon_perp: np.ndarray  # d omega_perp / dt
     wddot: np.ndarray        # d^2 w_i / dt^2
+    epsilon_perp: np.ndarray  # d omega_perp / dt
+    epsilon_spin: np.ndarray  # sdot w_i + s wdot: the spin's part of epsilon_i (improved model)
     epsilon: np.ndarray      # improved limb angular acceleration d omega_i / dt
 
 
 def limb_acceleration(geometry, pose, vel, omega, a, epsilon):
     """Time derivatives of the limb quantities, exact (differentiating limb_velocity):
 
-        a_b = a + eps x e + omega x (omega x e),   Lddot = w_i . a_b + L |omega_perp|^2,
-        epsilon_perp = (w_i x a_b - 2 Ldot omega_perp) / L,
-        d^2 w_i/dt^2 = (a_b - Lddot w_i - 2 Ldot wdot) / L,
+        a_b = a + eps x e + omega x (omega x e),   Lddot = w_i . a_b + L |wdot|^2,
+        d^2 w_i/dt^2 = (a_b - Lddot w_i - 2 Ldot wdot) / L,   epsilon_perp = w_i x d^2 w_i/dt^2,
         epsilon_i = epsilon_perp + sdot w_i + s wdot,
         sdot = (fdot + kdot h + k hdot + 2 s k kdot) / (1 - k^2), f = omega_b . w_i, h = u . (omega_perp - omega_b),
     with udot = omega_b x u (u is fixed on the base or on the platform).
@@ -227,26 +250,22 @@ def limb_acceleration(geometry, pose, vel, omega, a, epsilon):
     w, L, n = pose.w, pose.L, geometry.n
     a_points = a + cross(epsilon, pose.points) + cross(omega, vel.omega_x_points)
     a_b = a_points[:, :n]
-    Lddot = dot(w, a_b) + L * dot(vel.omega_perp, vel.omega_perp)
-    epsilon_perp = (cross(w, a_b) - 2.0 * vel.Ldot * vel.omega_perp) / L
-    wddot = (a_b - Lddot * w - 2.0 * vel.Ldot * vel.wdot) / L
+    Lddot = dot(w, a_b) + L * dot(vel.wdot, vel.wdot)
+    wddot = (a_b - Lddot * w - (2.0 * vel.Ldot) * vel.wdot) / L
+    epsilon_perp = cross(w, wddot)
 
-    u, k = pose.spin_axis, pose.spin_k
+    u, k, h = pose.spin_axis, pose.spin_k, vel.spin_h
     if geometry.platform_spin:
-        beta = geometry.spin_on_platform
-        omega_b, epsilon_b = beta * omega, beta * epsilon
-        udot = cross(omega_b, u)
+        omega_b, epsilon_b, udot = vel.omega_b, geometry.spin_on_platform * epsilon, vel.spin_axis_rate
         kdot = dot(udot, w) + dot(u, vel.wdot)
-        h = dot(u, vel.omega_perp - omega_b)
         fdot = dot(epsilon_b, w) + dot(omega_b, vel.wdot)
-        hdot = dot(udot, vel.omega_perp - omega_b) + dot(u, epsilon_perp - epsilon_b)
+        hdot = dot(udot, vel.relative) + dot(u, epsilon_perp - epsilon_b)
         sdot = (fdot + kdot * h + k * hdot + 2.0 * vel.spin * k * kdot) * pose.spin_gain
     else:   # every spin is fixed on the base: omega_b = 0, udot = 0, f = 0
         kdot = dot(u, vel.wdot)
-        sdot = (kdot * dot(u, vel.omega_perp) + k * dot(u, epsilon_perp) + 2.0 * vel.spin * k * kdot) * pose.spin_gain
-    return LimbAcceleration(a_com=a_points[:, n], a_b=a_b, Lddot=Lddot, epsilon_perp=epsilon_perp, wddot=wddot,
-                            epsilon=epsilon_perp + sdot * w + vel.spin * vel.wdot)
-
+        sdot = (kdot * (h + 2.0 * vel.spin * k) + k * dot(u, epsilon_perp)) * pose.spin_gain
+    epsilon_spin = sdot * w + vel.spin * vel.wdot
+    return LimbAcceleration(a_points[:, n], a_b, Lddot, wddot, epsilon_perp, epsilon_spin, epsilon_perp + epsilon_spin)
 
 
 def omega_jacobian_transpose(tau, w, e, L, u=None, k=None, gain=None, beta=None):
@@ -257,10 +276,11 @@ def omega_jacobian_transpose(tau, w, e, L, u=None, k=None, gain=None, beta=None)
         classical (s = 0):  y = (tau x w_i) / L, m = 0;
         improved: with sigma = (w_i . tau) / (1 - k^2) (``gain`` = 1 / (1 - k^2)), the spin term s (w_i . tau) adds
                   y = ((tau + sigma k u) x w_i) / L,  m = sigma beta (w_i - k u).
-    Arrays may be per limb (3, n, N) or gathered per constraint normal (3, K, N).
+    Arrays may be per limb (3, n, N) or gathered per constraint normal (3, K, N); m is None when it is 0
+    (classical, or ``beta`` None: every spin is fixed on the base).
     """
     if u is None:
-        return cross(tau, w) / L, 0.0
+        return cross(tau, w) / L, None
     sigma = dot(w, tau) * gain
-    y = cross(tau + sigma * k * u, w) / L
-    return y, sigma * beta * (w - k * u)
+    y = cross(tau + (sigma * k) * u, w) / L
+    return y, (None if beta is None else (sigma * beta) * (w - k * u))

@@ -1,5 +1,6 @@
 """Manipulator: a mechanism and its inverse dynamics, solved for one sample or a batch of samples."""
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -22,6 +23,12 @@ DEFAULT_MOTION_TOLERANCE = 1e-6    # constraint residual relative to the motion'
 BLOCK = 4096                       # samples per block: the working set of a block stays in cache
 
 
+# Columns of a block of motion samples (N, 25): position, twist [v, omega], accel [a, epsilon], quaternion, wrench
+# (the first 15 are five 3-vectors, p v omega a epsilon, in a row).
+_POSITION, _TWIST, _ACCEL, _QUATERNION, _WRENCH = slice(0, 3), slice(3, 9), slice(9, 15), slice(15, 19), slice(19, 25)
+_STAND_IN = np.array([0.0] * 18 + [1.0] + [0.0] * 6)   # for rejected samples: keeps a block free of NaN
+
+
 @dataclass(frozen=True)
 class ForceBreakdown:
     """Eq. 39, F = D Vdot + H V + G + E: the inertial, velocity (Coriolis/centrifugal), gravity and
@@ -39,27 +46,24 @@ class SolveResult:
     ``breakdown`` and ``condition`` are computed on first access, so ``solve`` pays for neither.
     """
 
-    def __init__(self, manipulator, inputs, model, single, outputs):
-        self._manipulator, self._inputs, self._single = manipulator, inputs, single
+    def __init__(self, manipulator, motion, model, single, outputs):
+        self._manipulator, self._motion, self._single = manipulator, motion, single
         self.model = model
         self.names = manipulator.names
-        out = {key: value[0] if single else value for key, value in outputs.items()}
-        self.lengths = out['lengths']
-        self.velocities = out['velocities']
-        self.accelerations = out['accelerations']
-        self.forces = out['forces']
-        self.limb_omega = out['limb_omega']
-        self.limb_epsilon = out['limb_epsilon']
+        if single:
+            outputs = [value[0] for value in outputs]
+        (self.lengths, self.velocities, self.accelerations, self.forces, self.limb_omega,
+         self.limb_epsilon) = outputs
 
     @cached_property
     def breakdown(self):
-        parts = self._manipulator._force_breakdown(self._inputs, self.model)
+        parts = self._manipulator._force_breakdown(self._motion, self.model)
         return ForceBreakdown(*(part[0] if self._single else part for part in parts))
 
     @cached_property
     def condition(self):
         """Condition number (2-norm) of J_D = J_m J_B, J_B an orthonormal basis of the allowed twists."""
-        condition = self._manipulator._condition(self._inputs)
+        condition = self._manipulator._condition(self._motion)
         return condition[0] if self._single else condition
 
 
@@ -70,19 +74,29 @@ class Manipulator:
         self.mechanism = mechanism
         self.motion_tolerance = float(motion_tolerance)
         self.geometry = LimbGeometry.from_mechanism(mechanism)
-        self.joints = JointSet.from_mechanism(mechanism)
+        self.joints = JointSet.from_mechanism(mechanism, self.geometry)
         self.inertial = InertialParameters.from_mechanism(mechanism)
         # Allowed range of k = u . w per joint: U away from gimbal lock, R perpendicular, welded along its axis.
-        kind = self.joints.joint_kind
+        joints = self.joints
+        kind = joints.joint_kind
         self._joint_kind = {name: kind == name for name in 'URW'}
         locked, tilted = np.sqrt(1.0 - GIMBAL_LOCK_TOLERANCE), POSE_TOLERANCE
-        self._joint_k_low = np.select([kind == 'U', kind == 'R'], [-locked, -tilted], 1.0 - POSE_TOLERANCE)
-        self._joint_k_high = np.select([kind == 'U', kind == 'R'], [locked, tilted], np.inf)
+        k_low = np.select([kind == 'U', kind == 'R'], [-locked, -tilted], 1.0 - POSE_TOLERANCE)
+        k_high = np.select([kind == 'U', kind == 'R'], [locked, tilted], np.inf)
         strokes = [limb.stroke or (-np.inf, np.inf) for limb in mechanism.limbs]
         self._stroke_min, self._stroke_max = np.array(strokes).T
-        # Lengths outside [_length_low, _length_high] (n, 1) are out of stroke or zero.
-        self._length_low = np.maximum(self._stroke_min - 1e-9, 1e-9)[:, None]
-        self._length_high = self._stroke_max[:, None] + 1e-9
+        # One screen of every pose check at once (see _check): the values [L (n); spin_k of every limb (n),
+        # its range that of the joint fixing the spin, if any; k of the other joints; the regularity] must
+        # lie in [_screen_low, _screen_high]. Lengths outside it are out of stroke or zero.
+        n, spin = len(mechanism.limbs), joints.joint_fixes_spin
+        spin_low, spin_high = np.full((n, 1), -np.inf), np.full((n, 1), np.inf)
+        spin_low[joints.joint_limb[spin]], spin_high[joints.joint_limb[spin]] = k_low[spin], k_high[spin]
+        self._screen_low = np.concatenate([np.maximum(self._stroke_min - 1e-9, 1e-9)[:, None], spin_low,
+                                           k_low[~spin], [[REGULARITY_TOLERANCE]]])
+        self._screen_high = np.concatenate([self._stroke_max[:, None] + 1e-9, spin_high, k_high[~spin], [[np.inf]]])
+        # Gravity as the platform (3, 1) and the limbs (3, n, 1) use it; without: for the force breakdown.
+        g = mechanism.gravity[:, None]
+        self._gravity = {True: (g, np.repeat(g[:, None], n, 1)), False: (0.0 * g, np.zeros((3, n, 1)))}
 
     @classmethod
     def from_parameters(cls, params):
@@ -117,205 +131,240 @@ class Manipulator:
         model = self.mechanism.model if model is None else model
         if model not in MODELS:
             raise ValueError(f'model must be one of {list(MODELS)}, got {model!r}')
-        inputs, single, problems = self._prepare(position, quaternion, twist, accel, wrench)
-        count = len(inputs[0])
-        if problems:   # keep the rejected samples' stand-ins out of every computation
-            good = np.ones(count, bool)
-            good[[p.sample for p in problems]] = False
-            computed = tuple(np.where(good[:, None], part, self._safe_sample(part)) for part in inputs)
-        else:
-            good, computed = None, inputs
         with np.errstate(all='ignore'):   # bad samples give inf/nan; each one is reported, none is returned
+            motion, single, problems = self._prepare(position, quaternion, twist, accel, wrench)
+            count = len(motion)
+            if problems:   # keep the rejected samples' stand-ins out of every computation
+                good = np.ones(count, bool)
+                good[[p.sample for p in problems]] = False
+                computed = np.where(good[:, None], motion, _STAND_IN)
+            else:
+                good, computed = None, motion
             blocks = []
-            for rows in _blocks(count):
-                result, block_problems = self._evaluate(*(part[rows] for part in computed),
-                                                        self.mechanism.gravity, model, check=True)
-                problems += [p for p in _offset(block_problems, rows.start) if good is None or good[p.sample]]
-                blocks.append(result)
+            for start in range(0, count, BLOCK):
+                outputs, found = self._evaluate(computed[start:start + BLOCK], model, check=True)
+                if found:
+                    problems += [p for p in _offset(found, start) if good is None or good[p.sample]]
+                blocks.append(outputs)
         if problems:
             raise MotionError(problems, count)
-        outputs = blocks[0] if len(blocks) == 1 else {key: np.concatenate([b[key] for b in blocks])
-                                                      for key in blocks[0]}
-        return SolveResult(self, inputs, model, single, outputs)
+        outputs = blocks[0] if len(blocks) == 1 else [np.concatenate(parts) for parts in zip(*blocks)]
+        return SolveResult(self, motion, model, single, outputs)
 
     # -- internals -------------------------------------------------------------------------------
 
-    def _safe_sample(self, part):
-        """A stand-in for samples whose input is already rejected (keeps the block free of NaN)."""
-        identity = {3: np.zeros(3), 4: np.array([0.0, 0.0, 0.0, 1.0]), 6: np.zeros(6)}
-        return identity[part.shape[-1]]
-
     _INPUTS = (('position', 3), ('quaternion', 4), ('twist', 6), ('accel', 6), ('wrench', 6))
-    _COLUMNS = ((0, 3), (3, 7), (7, 13), (13, 19), (19, 25))
 
     def _prepare(self, position, quaternion, twist, accel, wrench):
-        """Inputs as (N, k) float arrays, the quaternions normalized; problems of non-finite or non-unit input."""
+        """Inputs as one (N, 25) float array (see _POSITION ...), the quaternions normalized; problems of
+        non-finite or non-unit input."""
         single = np.ndim(position) == 1
         if wrench is None:
             wrench = np.zeros(np.shape(twist))
         elif not single and np.ndim(wrench) == 1:   # one constant load for every sample
             wrench = np.broadcast_to(wrench, (len(position), np.shape(wrench)[0]))
-        arrays = []
-        for (name, size), value in zip(self._INPUTS, (position, quaternion, twist, accel, wrench)):
-            array = np.asarray(value, dtype=float)
+        arrays = [np.asarray(value, dtype=float) for value in (position, quaternion, twist, accel, wrench)]
+        samples = () if single else arrays[0].shape[:1]
+        if [array.shape for array in arrays] != [samples + (size,) for _, size in self._INPUTS]:
+            self._raise_shape_error(arrays, single)
+        position, quaternion, twist, accel, wrench = arrays
+        # One (N, 25) array of motion samples: a single finiteness screen.
+        motion = np.concatenate([position, twist, accel, quaternion, wrench], axis=-1).reshape(-1, 25)
+        quaternion = motion[:, _QUATERNION]
+        # Screens (under the caller's errstate): the sum of every input is finite only if each one is (a finite
+        # overflow only sends the block to the exact test), the largest |norm - 1| is NaN if some norm is.
+        norms = np.sqrt(np.add.reduce(quaternion * quaternion, 1))
+        problems = []
+        if not (math.isfinite(np.add.reduce(motion, None))
+                and np.maximum.reduce(np.abs(norms - 1.0)) <= QUATERNION_NORM_TOLERANCE):
+            problems = self._input_problems(motion, norms)
+        quaternion /= norms[:, None]
+        return motion, single, problems
+
+    def _raise_shape_error(self, arrays, single):
+        """The first input of a wrong shape, or a different number of samples, as a ValueError."""
+        for (name, size), array in zip(self._INPUTS, arrays):
             if array.shape[-1:] != (size,) or array.ndim != 2 - single:
                 expected = f'({size},)' if single else f'(N, {size})'
                 raise ValueError(f'{name} must have shape {expected}, got {array.shape}')
-            arrays.append(array)
-        if not single and len({len(a) for a in arrays}) > 1:
-            raise ValueError(f'position, quaternion, twist, accel and wrench need the same number of samples, '
-                             f'got {[len(a) for a in arrays]}')
-        # One (N, 25) array: a single finiteness test, and the five inputs are views of it.
-        stacked = np.concatenate(arrays, axis=-1).reshape(-1, 25)
-        position, quaternion, twist, accel, wrench = (stacked[:, a:b] for a, b in self._COLUMNS)
-        norms = np.sqrt(np.add.reduce(quaternion * quaternion, 1))
-        problems = []
-        if not (_all(np.isfinite(stacked)) and _all(np.abs(norms - 1.0) <= QUATERNION_NORM_TOLERANCE)):
-            for (name, _), array in zip(self._INPUTS, (position, quaternion, twist, accel, wrench)):
-                for sample in np.flatnonzero(~np.isfinite(array).all(axis=1)):
-                    problems.append(SampleProblem(int(sample), f'{name} is not finite: {array[sample].tolist()}'))
-            for sample in np.flatnonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE):
-                if np.isfinite(norms[sample]):
-                    problems.append(SampleProblem(int(sample), f'quaternion {quaternion[sample].tolist()} has norm '
-                                                               f'{norms[sample]:.6g}, not 1 (x, y, z, w order)'))
-        with np.errstate(all='ignore'):
-            quaternion /= norms[:, None]
-        return (position, quaternion, twist, accel, wrench), single, problems
+        raise ValueError(f'position, quaternion, twist, accel and wrench need the same number of samples, '
+                         f'got {[len(a) for a in arrays]}')
 
-    def _evaluate(self, p, q, V, Vd, W_ext, gravity, model, check):
-        """The whole pipeline on one block of samples; returns (outputs, problems)."""
-        R = quaternion_to_matrix(q).transpose(1, 2, 0)                  # (3, 3, N)
-        v, omega, a, epsilon = (x.T[:, None, :] for x in (V[:, :3], V[:, 3:], Vd[:, :3], Vd[:, 3:]))
-        pose = limb_pose(self.geometry, p.T[:, None, :], R)
+    def _input_problems(self, motion, norms):
+        """Non-finite inputs and quaternions of a norm too far from 1, as SampleProblems."""
+        problems = []
+        for (name, _), columns in zip(self._INPUTS, (_POSITION, _QUATERNION, _TWIST, _ACCEL, _WRENCH)):
+            array = motion[:, columns]
+            for sample in np.flatnonzero(~np.isfinite(array).all(axis=1)):
+                problems.append(SampleProblem(int(sample), f'{name} is not finite: {array[sample].tolist()}'))
+        quaternion = motion[:, _QUATERNION]
+        for sample in np.flatnonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE):
+            if np.isfinite(norms[sample]):
+                problems.append(SampleProblem(int(sample), f'quaternion {quaternion[sample].tolist()} has norm '
+                                                           f'{norms[sample]:.6g}, not 1 (x, y, z, w order)'))
+        return problems
+
+    def _evaluate(self, motion, model, check, gravity=True):
+        """The whole pipeline on one block of motion samples (N, 25); returns (outputs, problems)."""
+        X = np.ascontiguousarray(motion.T)        # (25, N): contiguous rows, on which ufuncs take fast paths
+        R = np.ascontiguousarray(quaternion_to_matrix(X[_QUATERNION].T).transpose(1, 2, 0))    # (3, 3, N)
+        vectors = X[:15].reshape(5, 3, 1, -1)
+        p, v, omega, a, epsilon = vectors                                                      # (3, 1, N) each
+        rates = vectors[2::2, :, 0].transpose(1, 0, 2)                     # (3, 2, N): omega, epsilon
+        pose = limb_pose(self.geometry, p, R)
         vel = limb_velocity(self.geometry, pose, v, omega)
         acc = limb_acceleration(self.geometry, pose, vel, omega, a, epsilon)
         J_m = actuator_jacobian(pose)
         normals = Z = None
         if self.joints.has_constraints:
             normals = constraints.constraint_normals(self.joints, R, pose, vel, omega)
-            Z = constraints.constraint_wrenches(self.joints, self.geometry, pose, normals)
-        g = gravity[:, None]
-        W = (platform_wrench(self.inertial, R, pose.points[:, -1], omega[:, 0], acc.a_com, epsilon[:, 0], g)
-             + limb_wrench(self.inertial, pose, vel, acc, g[:, :, None], self.geometry.spin_on_platform, model)
-             - W_ext.T)
+            Z = constraints.constraint_wrenches(self.joints, pose, normals[0])
+        g, g_limbs = self._gravity[gravity]
+        W = (platform_wrench(self.inertial, R, pose.points[:, -1], rates, acc.a_com, g)
+             + limb_wrench(self.inertial, pose, vel, acc, g_limbs, self.geometry.spin_on_platform, model)
+             - X[_WRENCH])
         solved = actuator_forces(J_m, Z, W)
         improved = model == 'improved'
-        outputs = {'lengths': pose.L.T, 'velocities': vel.Ldot.T, 'accelerations': acc.Lddot.T,
-                   'forces': solved.forces,
-                   'limb_omega': (vel.omega if improved else vel.omega_perp).transpose(2, 1, 0),
-                   'limb_epsilon': (acc.epsilon if improved else acc.epsilon_perp).transpose(2, 1, 0)}
+        outputs = (pose.L.T, vel.Ldot.T, acc.Lddot.T, solved.forces,
+                   (vel.omega if improved else vel.omega_perp).transpose(2, 1, 0),
+                   (acc.epsilon if improved else acc.epsilon_perp).transpose(2, 1, 0))
         if not check:
             return outputs, []
-        return outputs, self._check(R, pose, vel, acc, normals, solved, omega, epsilon)
+        return outputs, self._check(R, pose, vel, acc, normals, Z, solved, X[_TWIST], rates)
 
-    def _check(self, R, pose, vel, acc, normals, solved, omega, epsilon):
+    def _check(self, R, pose, vel, acc, normals, Z, solved, V, rates):
         """Every reason a sample of the block cannot be solved, as SampleProblems (block-local samples).
 
-        Each check first builds its mask over the whole block; only a failing one is turned into messages.
+        One screen covers the whole block; only when it fails are the problems looked for and described.
         """
-        names = self.names
-        problems = []
-
-        def report(mask, limb_of, reason):
-            """mask (rows, N): one problem per True, row -> limb index through limb_of (None: the platform)."""
-            for row, sample in zip(*np.nonzero(mask)):
-                limb = None if limb_of is None else names[limb_of[row]]
-                problems.append(SampleProblem(int(sample), reason(row, sample), limb))
-
-        L, low, high = pose.L, self._stroke_min[:, None], self._stroke_max[:, None]
-        if not _all((L >= self._length_low) & (L <= self._length_high)):
-            limbs = np.arange(len(names))
-            report(~(L >= 1e-9), limbs, lambda i, s: 'limb length is zero: base and platform points coincide')
-            report(L < low - 1e-9, limbs,
-                   lambda i, s: f'length {L[i, s]:.6g} m is below its stroke minimum {low[i, 0]:.6g} m')
-            report(L > high + 1e-9, limbs,
-                   lambda i, s: f'length {L[i, s]:.6g} m is above its stroke maximum {high[i, 0]:.6g} m')
-
         joints = self.joints
-        if joints.joint_limb.size:
-            k = constraints.joint_axis_alignment(joints, R, pose)
-            if not _all((k >= self._joint_k_low) & (k <= self._joint_k_high)):
-                kind = self._joint_kind
-                locked = kind['U'] & ~(1.0 - k * k >= GIMBAL_LOCK_TOLERANCE)
-                tilted = kind['R'] & ~(np.abs(k) <= POSE_TOLERANCE)
-                unwelded = kind['W'] & ~(1.0 - k <= POSE_TOLERANCE)
-                at_platform = joints.joint_at_platform
-
-                def angle(j, s):
-                    return np.degrees(np.arccos(np.clip(k[j, s], -1.0, 1.0)))
-
-                def end(j):
-                    return 'platform' if at_platform[j] else 'base'
-
-                report(locked, joints.joint_limb,
-                       lambda j, s: f'the U joint at the {end(j)} is in gimbal lock: its axis is '
-                                    f'{min(angle(j, s), 180.0 - angle(j, s)):.3g} deg from the limb axis')
-                report(tilted, joints.joint_limb,
-                       lambda j, s: f'pose out of reach: the limb must stay perpendicular to the R joint axis at '
-                                    f'the {end(j)}, it is {abs(90.0 - angle(j, s)):.3g} deg off')
-                report(unwelded, joints.joint_limb,
-                       lambda j, s: f'pose out of reach: the limb is welded to the platform along its platform_axis '
-                                    f'but is {angle(j, s):.3g} deg off it')
-
+        other_k = constraints.joint_axis_alignment(joints, R, pose)
+        regularity = solved.regularity[None]
+        values = [pose.L, pose.spin_k, regularity]
+        if other_k is not None:
+            values.insert(2, other_k)
+        values = np.concatenate(values)
+        pose_failed = not _all((values >= self._screen_low) & (values <= self._screen_high))
+        problems = []
+        if pose_failed:
+            problems += self._length_problems(pose.L)
+            if joints.joint_limb.size:
+                problems += self._joint_problems(constraints.joint_alignment_by_joint(joints, pose, other_k))
         if normals is not None:
-            # Residuals relative to the motion's own scale (angular rates; rates squared for accelerations).
-            rate = np.abs(omega).max(0)[0] + np.abs(vel.v_b / L).max(axis=(0, 1))
-            accel = np.abs(epsilon).max(0)[0] + np.abs(acc.a_b / L).max(axis=(0, 1)) + rate ** 2
-            twist_residual = np.abs(constraints.velocity_residual(joints, normals, vel, omega)).max(0) / rate
-            accel_residual = np.abs(constraints.acceleration_residual(
-                joints, normals, vel, acc, omega, epsilon)).max(0) / accel
-            tolerance = self.motion_tolerance
-            bad_twist = twist_residual > tolerance
-            bad_accel = (accel_residual > tolerance) & ~bad_twist
-            if not _all(~(bad_twist | bad_accel)):
-                report(bad_twist[None], None,
-                       lambda _, s: f'the twist is not one the mechanism can make: its joints leave the platform '
-                                    f'{self.dof} DOF (constraint residual {twist_residual[s]:.3g} of the motion '
-                                    f'scale, tolerance {tolerance:g})')
-                report(bad_accel[None], None,
-                       lambda _, s: f'the acceleration is not one the mechanism can make with this twist '
-                                    f'(differentiated constraint residual {accel_residual[s]:.3g} of the motion '
-                                    f'scale, tolerance {tolerance:g})')
-        regularity = solved.regularity
-        if not _all(regularity >= REGULARITY_TOLERANCE):
-            report(~(regularity >= REGULARITY_TOLERANCE)[None], None,
-                   lambda _, s: f'singular pose: the actuators cannot control the platform here (normalized '
-                                f'determinant {regularity[s]:.3g} < {REGULARITY_TOLERANCE:g})')
+            problems += self._motion_problems(pose, vel, acc, normals, Z, V, rates)
+        if pose_failed:
+            problems += _report(~(regularity >= REGULARITY_TOLERANCE), None, None,
+                                lambda _, s: f'singular pose: the actuators cannot control the platform here '
+                                             f'(normalized determinant {regularity[0, s]:.3g} < '
+                                             f'{REGULARITY_TOLERANCE:g})')
         return problems
 
-    def _force_breakdown(self, inputs, model):
+    def _length_problems(self, L):
+        """Zero lengths and lengths out of stroke."""
+        names, limbs = self.names, np.arange(len(self.names))
+        low, high = self._stroke_min[:, None], self._stroke_max[:, None]
+        return (_report(~(L >= 1e-9), limbs, names, lambda i, s: 'limb length is zero: base and platform points coincide')
+                + _report(L < low - 1e-9, limbs, names,
+                          lambda i, s: f'length {L[i, s]:.6g} m is below its stroke minimum {low[i, 0]:.6g} m')
+                + _report(L > high + 1e-9, limbs, names,
+                          lambda i, s: f'length {L[i, s]:.6g} m is above its stroke maximum {high[i, 0]:.6g} m'))
+
+    def _joint_problems(self, k):
+        """U joints in gimbal lock, R axes off perpendicular to their limb, welded limbs off their axis
+        (k = u . w_i per joint with an axis, see constraints.joint_axis_alignment)."""
+        joints, names, kind = self.joints, self.names, self._joint_kind
+        locked = kind['U'] & ~(1.0 - k * k >= GIMBAL_LOCK_TOLERANCE)
+        tilted = kind['R'] & ~(np.abs(k) <= POSE_TOLERANCE)
+        unwelded = kind['W'] & ~(1.0 - k <= POSE_TOLERANCE)
+        at_platform = joints.joint_at_platform
+
+        def angle(j, s):
+            return np.degrees(np.arccos(np.clip(k[j, s], -1.0, 1.0)))
+
+        def end(j):
+            return 'platform' if at_platform[j] else 'base'
+
+        return (_report(locked, joints.joint_limb, names,
+                        lambda j, s: f'the U joint at the {end(j)} is in gimbal lock: its axis is '
+                                     f'{min(angle(j, s), 180.0 - angle(j, s)):.3g} deg from the limb axis')
+                + _report(tilted, joints.joint_limb, names,
+                          lambda j, s: f'pose out of reach: the limb must stay perpendicular to the R joint axis at '
+                                       f'the {end(j)}, it is {abs(90.0 - angle(j, s)):.3g} deg off')
+                + _report(unwelded, joints.joint_limb, names,
+                          lambda j, s: f'pose out of reach: the limb is welded to the platform along its '
+                                       f'platform_axis but is {angle(j, s):.3g} deg off it'))
+
+    def _motion_problems(self, pose, vel, acc, normals, Z, V, rates):
+        """Twists and accelerations the joints do not allow: residuals relative to the motion's own scale
+        (angular rates, max |omega| + max |v_b / L|; for accelerations max |eps| + max |a_b / L| + rate^2).
+
+        ``rates`` (3, 2, N): omega and epsilon. The screen divides by the platform's part of the scale only,
+        a lower bound of it: passing it, every sample passes.
+        """
+        c, cdot = normals
+        omega, epsilon = rates[:, 0, None], rates[:, 1, None]
+        residuals = np.concatenate([constraints.velocity_residual(Z, V),
+                                    constraints.acceleration_residual(self.joints, c, cdot, vel, acc, omega, epsilon)])
+        samples = pose.L.shape[-1]
+        residuals = np.maximum.reduce(np.abs(residuals).reshape(2, -1, samples), 1)        # (2, N)
+        lower = np.maximum.reduce(np.abs(rates), 0)                                        # max |omega|, |eps|
+        lower[1] += lower[0] * lower[0]
+        tolerance = self.motion_tolerance
+        if _all(residuals <= tolerance * lower):
+            return []
+        scale = (np.maximum.reduce(np.abs(rates), 0)
+                 + np.maximum.reduce(np.abs(np.concatenate([vel.v_b, acc.a_b]) / pose.L).reshape(2, -1, samples), 1))
+        scale[1] += scale[0] * scale[0]
+        relative = residuals / scale
+        twist_residual, accel_residual = relative
+        bad_twist = twist_residual > tolerance
+        bad_accel = (accel_residual > tolerance) & ~bad_twist
+        return (_report(bad_twist[None], None, None,
+                        lambda _, s: f'the twist is not one the mechanism can make: its joints leave the platform '
+                                     f'{self.dof} DOF (constraint residual {twist_residual[s]:.3g} of the motion '
+                                     f'scale, tolerance {tolerance:g})')
+                + _report(bad_accel[None], None, None,
+                          lambda _, s: f'the acceleration is not one the mechanism can make with this twist '
+                                       f'(differentiated constraint residual {accel_residual[s]:.3g} of the motion '
+                                       f'scale, tolerance {tolerance:g})'))
+
+    def _force_breakdown(self, motion, model):
         """Eq. 39's parts, each from the same pipeline with only its cause switched on (the others zero)."""
-        p, q, V, Vd, W_ext = inputs
-        zero, none = np.zeros_like(V), np.zeros(3)
-        cases = ((zero, Vd, zero, none), (V, zero, zero, none), (zero, zero, zero, self.mechanism.gravity),
-                 (zero, zero, W_ext, none))
+        cases = (((_TWIST, _WRENCH), False), ((_ACCEL, _WRENCH), False), ((_TWIST, _ACCEL, _WRENCH), True),
+                 ((_TWIST, _ACCEL), False))
         parts = []
         with np.errstate(all='ignore'):
-            for twist, accel, wrench, gravity in cases:
-                forces = np.concatenate([
-                    self._evaluate(p[s], q[s], twist[s], accel[s], wrench[s], gravity, model, check=False)[0]['forces']
-                    for s in _blocks(len(p))])
-                parts.append(forces)
+            for zeroed, gravity in cases:
+                case = motion.copy()
+                for columns in zeroed:
+                    case[:, columns] = 0.0
+                parts.append(np.concatenate([self._evaluate(case[s], model, check=False, gravity=gravity)[0][3]
+                                             for s in _blocks(len(case))]))
         return parts
 
-    def _condition(self, inputs):
-        p, q = inputs[0], inputs[1]
+    def _condition(self, motion):
         conditions = []
-        for rows in _blocks(len(p)):
-            R = quaternion_to_matrix(q[rows]).transpose(1, 2, 0)
-            pose = limb_pose(self.geometry, p[rows].T[:, None, :], R)
+        for rows in _blocks(len(motion)):
+            R = quaternion_to_matrix(motion[rows, _QUATERNION]).transpose(1, 2, 0)
+            pose = limb_pose(self.geometry, motion[rows, _POSITION].T[:, None, :], R)
             J_m = actuator_jacobian(pose)
             if self.joints.has_constraints:
                 zero = np.zeros((3, 1, R.shape[-1]))
                 vel = limb_velocity(self.geometry, pose, zero, zero)
-                normals = constraints.constraint_normals(self.joints, R, pose, vel, zero)
-                Z = constraints.constraint_wrenches(self.joints, self.geometry, pose, normals)
+                c, _ = constraints.constraint_normals(self.joints, R, pose, vel, zero)
+                Z = constraints.constraint_wrenches(self.joints, pose, c)
                 J_B, values = constraints.admissible_twist_basis(Z, self.dof)
                 J_D = J_m @ J_B
             else:
                 J_D = J_m
             conditions.append(np.linalg.cond(J_D))
         return np.concatenate(conditions)
+
+
+def _report(mask, limb_of, names, reason):
+    """mask (rows, N): one SampleProblem per True, row -> limb names[limb_of[row]] (limb_of None: the platform)."""
+    return [SampleProblem(int(sample), reason(row, sample), None if limb_of is None else names[limb_of[row]])
+            for row, sample in zip(*np.nonzero(mask))]
 
 
 def _all(mask):

@@ -20,6 +20,8 @@ from .errors import ConfigError
 MODELS = ('improved', 'classical')
 DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
 DEFAULT_NODE_NAME = 'pm_dynamics'
+# The library's parameters outside platform.* and limbs.* (motion_tolerance is read by Manipulator).
+TOP_LEVEL_PARAMETERS = ('model', 'gravity', 'motion_tolerance')
 
 # <base joint> P <platform joint>; an empty platform joint means the piston is welded to the platform.
 LIMB_TYPE = re.compile(r'^([SUR])P([SUR]?)$')

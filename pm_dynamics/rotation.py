@@ -31,7 +31,7 @@ def quaternion_to_matrix(q):
     R = (w^2 - |u|^2) I + 2 u u^T + 2 w [u]x, u = (x, y, z). The caller normalizes q.
     """
     q = np.asarray(q, dtype=float)
-    return ((q[..., _PAIRS_I] * q[..., _PAIRS_J]) @ _QUADRATIC_TO_R).reshape(q.shape[:-1] + (3, 3))
+    return (q.take(_PAIRS_I, -1) * q.take(_PAIRS_J, -1) @ _QUADRATIC_TO_R).reshape(q.shape[:-1] + (3, 3))
 
 
 def matrix_to_quaternion(matrix):

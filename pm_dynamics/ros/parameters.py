@@ -12,7 +12,7 @@ from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 
 from ..errors import ConfigError
 from ..manipulator import Manipulator
-from ..mechanism import MODELS
+from ..mechanism import MODELS, TOP_LEVEL_PARAMETERS as LIBRARY_TOP_LEVEL
 
 
 @dataclass(frozen=True)
@@ -36,8 +36,6 @@ NODE_SETTINGS = {
     'diagnostics_period': Setting(1.0, 'Period of the /diagnostics status (s)', (0.01, 3600.0)),
 }
 
-# The library's parameters outside platform.* and limbs.* (mechanism.py and manipulator.py read them).
-LIBRARY_TOP_LEVEL = ('model', 'gravity', 'motion_tolerance')
 # Parameters rclpy itself may get through overrides.
 ROS_PARAMETERS = ('use_sim_time', 'start_type_description_service')
 
