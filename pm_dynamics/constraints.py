@@ -44,11 +44,9 @@ class NormalGroup:
 class JointSet:
     """Joints with an axis (U, R, welded P) over all limbs, and the constraint normals they contribute."""
 
-    # Every joint with an axis, for the pose checks: (n_j,) and axes (3, n_j, 1) / (3, n_j).
+    # Every joint with an axis, for the pose checks (n_j,).
     joint_limb: np.ndarray
-    joint_kind: np.ndarray        # 'U', 'R' or 'W' (welded piston)
-    joint_axis_base: np.ndarray
-    joint_axis_platform: np.ndarray
+    joint_kind: np.ndarray        # 'U', 'R' or 'W' (welded piston), (n_j, 1)
     joint_at_platform: np.ndarray  # bool: the joint is at the platform end
     joint_fixes_spin: np.ndarray   # bool: the joint whose axis fixes the limb's spin (kinematics.LimbGeometry)
     # The other joints (not fixing a spin) are all at the platform: platform-fixed axes (3, m), limbs' rows.
@@ -72,10 +70,8 @@ class JointSet:
                                             (True, limb.platform_joint or 'W', limb.platform_axis)):
                 if kind == 'S':
                     continue
-                base_axis = np.zeros(3) if at_platform else axis
-                platform_axis = axis if at_platform else np.zeros(3)
                 fixes_spin = (kind in 'UR') and (not at_platform or limb.base_joint == 'S')
-                joints.append((i, kind, base_axis, platform_axis, at_platform, fixes_spin))
+                joints.append((i, kind, axis, at_platform, fixes_spin))
                 if limb.dof == 6:
                     continue   # its only condition fixes the spin: nothing left to constrain
                 # (kind, axis on the platform, axis is the spin axis, beta_c, limb, axis)
@@ -96,15 +92,13 @@ class JointSet:
         normal_limb = np.array([normal[4] for normal in ordered], int)
         beta = np.array([[normal[3]] for normal in ordered])
         spin_beta = geometry.spin_on_platform[normal_limb]
-        limb, kind, base_axis, platform_axis, at_platform, fixes_spin = (list(field) for field in zip(*joints)) \
-            if joints else ([], [], np.zeros((0, 3)), np.zeros((0, 3)), [], [])
+        limb, kind, axis, at_platform, fixes_spin = (list(field) for field in zip(*joints)) if joints else \
+            ([], [], np.zeros((0, 3)), [], [])
         limb, fixes_spin = np.array(limb, int), np.array(fixes_spin, bool)
-        other = ~fixes_spin
+        other = ~fixes_spin   # every one at the platform: a base U or R always fixes its limb's spin
         return cls(joint_limb=limb, joint_kind=np.array(kind, dtype='<U1')[:, None],
-                   joint_axis_base=np.array(base_axis).reshape(-1, 3).T[:, :, None],
-                   joint_axis_platform=np.array(platform_axis).reshape(-1, 3).T,
                    joint_at_platform=np.array(at_platform, bool), joint_fixes_spin=fixes_spin,
-                   other_axis=np.array(platform_axis).reshape(-1, 3).T[:, other],
+                   other_axis=np.array(axis).reshape(-1, 3).T[:, other],
                    other_rows=_rows(limb[other]) if other.any() else None,
                    groups=tuple(groups), normal_rows=_rows(normal_limb) if normals else None,
                    normal_beta=float(beta[0, 0]) if normals and (beta == beta[0, 0]).all() else beta,
@@ -158,19 +152,15 @@ def group_normals(group, R, pose, vel, omega):
     if group.is_spin_axis:   # the limb motion has u and, if platform-fixed, udot = omega x u already
         u = take(pose.spin_axis, group.limbs)
         udot = take(vel.spin_axis_rate, group.limbs) if group.on_platform else None
-    elif group.on_platform:
+    else:   # the axis of a platform joint (a base U or R always fixes its limb's spin)
         u = rotate_constant(R, group.axis)
         udot = cross(omega, u)
-    else:
-        u = group.axis
     if group.kind == KIND_NORMAL:
         k = dot(u, w)
-        if group.on_platform:
-            return k * u - w, (dot(udot, w) + dot(u, wdot)) * u + k * udot - wdot
-        return k * u - w, dot(u, wdot) * u - wdot
-    if group.on_platform:
-        return cross(u, w), cross(udot, w) + cross(u, wdot)
-    return cross(u, w), cross(u, wdot)
+        return k * u - w, (dot(udot, w) + dot(u, wdot)) * u + k * udot - wdot
+    if udot is None:
+        return cross(u, w), cross(u, wdot)
+    return cross(u, w), cross(udot, w) + cross(u, wdot)
 
 
 def constraint_normals(joints, R, pose, vel, omega):

@@ -19,11 +19,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# numpy's stacked LAPACK kernels: np.linalg.solve and det minus their per-call Python checks, which cost as much
-# as the factorization on one sample (numpy.linalg._umath_linalg, numpy >= 1.8). Under the solver's errstate a
-# singular matrix gives NaN, not LinAlgError.
-from numpy.linalg._umath_linalg import det as _det, solve as _solve
-
 from .kinematics import limb_is_axisymmetric, omega_jacobian_transpose
 from .vec3 import apply_constant, cross, matvec, rotate, rotate_back
 
@@ -94,7 +89,7 @@ def limb_wrench(params, pose, vel, acc, gravity, spin_on_platform, model):
     """sum_i (J_ci^T W_ci + J_pi^T W_pi) at o' (6, N) for the limbs' cylinders and pistons (paper Eqs. 34-38).
 
     Cylinder COM a_i + l_c w_i moves at l_c wdot; piston COM b_i - l_p w_i at v_b - l_p wdot. A force f at
-    one of them pairs with omega_perp through (w_i x f): it joins the torque in J_omega^T.
+    one of them pairs with omega_perp through (w_i x f): it joins the torque in J_omega^T. ``gravity`` (3, n, 1).
     """
     w, e, L = pose.w, pose.e, pose.L
     improved = model == 'improved'
@@ -148,15 +143,23 @@ def actuator_forces(J_m, Z, W):
     """Solve J_m^T F + Z^T lambda = W for F (N, n); W (6, N).
 
     ``regularity`` is |det J_m| / prod |rows| (6-DOF), or sqrt(det M / prod diag M) for
-    M = J_m^T J_m + Z^T Z: scale-free, 1 for orthogonal rows, 0 exactly at a singularity (where the
-    solution is NaN; the caller reports the sample).
+    M = J_m^T J_m + Z^T Z: scale-free, 1 for orthogonal rows, 0 exactly at a singularity (the
+    caller reports the sample).
     """
     rhs = W.T[:, :, None]                                    # (N, 6, 1)
     if Z is None:
         A = J_m.transpose(0, 2, 1)
         rows = np.sqrt(np.multiply.reduce(np.add.reduce(J_m * J_m, -1), -1))    # prod |rows|
-        regularity = np.abs(_det(A)) / rows
-        return ActuatorSolve(_solve(A, rhs)[..., 0], regularity)
+        regularity = np.abs(np.linalg.det(A)) / rows
+        return ActuatorSolve(_solve(A, rhs, regularity)[..., 0], regularity)
     M = J_m.transpose(0, 2, 1) @ J_m + Z.transpose(0, 2, 1) @ Z
-    regularity = np.sqrt(np.maximum(_det(M) / np.multiply.reduce(M.diagonal(0, 1, 2), -1), 0.0))
-    return ActuatorSolve((J_m @ _solve(M, rhs))[..., 0], regularity)
+    regularity = np.sqrt(np.maximum(np.linalg.det(M) / np.multiply.reduce(M.diagonal(0, 1, 2), -1), 0.0))
+    return ActuatorSolve((J_m @ _solve(M, rhs, regularity))[..., 0], regularity)
+
+
+def _solve(A, rhs, regularity):
+    """np.linalg.solve, with exactly singular matrices (regularity 0, reported by the caller) replaced by I."""
+    try:
+        return np.linalg.solve(A, rhs)
+    except np.linalg.LinAlgError:
+        return np.linalg.solve(np.where((regularity > 0.0)[:, None, None], A, np.eye(A.shape[-1])), rhs)

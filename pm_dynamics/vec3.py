@@ -7,14 +7,13 @@ np.linalg.norm would gather strided data and cost microseconds each on tiny arra
 Rotation matrices are (3, 3, N): R[i, j, sample].
 
 On tiny arrays (one sample) numpy's cost is per call, not per number: each kernel below picks the
-formulation with the fewest calls there (one einsum or one matrix product), and whole-slab products above.
+formulation with the fewest calls there (one gufunc, one take per operand, one matrix product), and
+whole-slab products above _SMALL numbers.
 """
 
 import numpy as np
 
-_SMALL = 512   # below this many numbers one call (einsum, reduce) is cheapest; above, whole-slab products
-
-
+_SMALL = 512   # below this many numbers the fewest calls are cheapest; above, whole-slab products
 _VECDOT = getattr(np, 'vecdot', None)   # numpy >= 2.0: one gufunc call instead of a product and a reduction
 
 

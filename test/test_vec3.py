@@ -28,3 +28,13 @@ def test_rotations_and_matvec(samples):
     M = rng.normal(size=(3, 3, 5, 1))
     x = rng.normal(size=(3, 5, samples))
     np.testing.assert_allclose(matvec(M, x), np.einsum('ijm,jmn->imn', M[..., 0], x), atol=1e-14)
+
+
+def test_dot_without_vecdot(monkeypatch):
+    """numpy < 2.0 (Ubuntu 24.04's python3-numpy on a ROS 2 Jazzy install) has no np.vecdot."""
+    import pm_dynamics.vec3 as vec3
+    a, b = rng.normal(size=(2, 3, 6, 1))
+    expected = vec3.dot(a, b)
+    monkeypatch.setattr(vec3, '_VECDOT', None)
+    np.testing.assert_allclose(vec3.dot(a, b), expected, atol=1e-15)
+    np.testing.assert_allclose(expected, (a * b).sum(0), atol=1e-15)
