@@ -219,8 +219,8 @@ def acceleration_residual(joints, c, cdot, vel, acc, omega, epsilon):
 def admissible_twist_basis(Z, dof):
     """J_B (N, 6, dof): an orthonormal basis of null(Z), the twists the joints allow (models.md).
 
-    Rank-revealing (symmetric eigen-decomposition of Z^T Z), since constraints may repeat one another.
-    Also returns the eigenvalues (N, 6), ascending, to judge the rank.
+    Rank-revealing (symmetric eigen-decomposition of Z^T Z, eigenvalues ascending), since constraints may
+    repeat one another.
     """
-    values, vectors = np.linalg.eigh(np.einsum('nki,nkj->nij', Z, Z))
-    return vectors[..., :dof], values
+    _, vectors = np.linalg.eigh(np.einsum('nki,nkj->nij', Z, Z))
+    return vectors[..., :dof]

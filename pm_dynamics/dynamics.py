@@ -89,13 +89,13 @@ def limb_wrench(params, pose, vel, acc, gravity, spin_on_platform, model):
     """sum_i (J_ci^T W_ci + J_pi^T W_pi) at o' (6, N) for the limbs' cylinders and pistons (paper Eqs. 34-38).
 
     Cylinder COM a_i + l_c w_i moves at l_c wdot; piston COM b_i - l_p w_i at v_b - l_p wdot. A force f at
-    one of them pairs with omega_perp through (w_i x f): it joins the torque in J_omega^T. ``gravity`` (3, n, 1).
+    one of them pairs with omega_perp through (w_i x f): it joins the torque in J_omega^T. ``gravity`` (3, n, 1);
+    ``spin_on_platform`` (n, 1), or None when every spin is fixed on the base.
     """
     w, e, L = pose.w, pose.e, pose.L
     improved = model == 'improved'
     if improved:
-        beta = spin_on_platform if spin_on_platform.any() else None
-        spin = (pose.spin_axis, pose.spin_k, pose.spin_gain, beta)
+        spin = (pose.spin_axis, pose.spin_k, pose.spin_gain, spin_on_platform)
     else:
         spin = ()
     if pose.frame is None:

@@ -188,7 +188,6 @@ def limb_frame(geometry, w, c):
 @dataclass
 class LimbVelocity:
     omega_x_points: np.ndarray  # omega x R b_i^m and omega x R c (3, n + 1, N), reused by the acceleration
-    v_com: np.ndarray       # velocity of the platform's COM (3, N)
     v_b: np.ndarray         # velocity of b_i
     Ldot: np.ndarray        # limb length rate
     wdot: np.ndarray        # d w_i / dt = omega_perp x w_i
@@ -223,7 +222,7 @@ def limb_velocity(geometry, pose, v, omega):
         omega_b = relative = udot = None
         h = dot(pose.spin_axis, omega_perp)
         spin = k * h * pose.spin_gain
-    return LimbVelocity(omega_x_points, v_points[:, n], v_b, Ldot, wdot, omega_perp, h, spin, omega_perp + spin * w,
+    return LimbVelocity(omega_x_points, v_b, Ldot, wdot, omega_perp, h, spin, omega_perp + spin * w,
                         omega_b, relative, udot)
 
 

@@ -76,6 +76,7 @@ class Manipulator:
         self.geometry = LimbGeometry.from_mechanism(mechanism)
         self.joints = JointSet.from_mechanism(mechanism, self.geometry)
         self.inertial = InertialParameters.from_mechanism(mechanism)
+        self._platform_spin = self.geometry.spin_on_platform if self.geometry.platform_spin else None
         # Allowed range of k = u . w per joint: U away from gimbal lock, R perpendicular, welded along its axis.
         joints = self.joints
         kind = joints.joint_kind
@@ -221,7 +222,7 @@ class Manipulator:
             Z = constraints.constraint_wrenches(self.joints, pose, normals[0])
         g, g_limbs = self._gravity[gravity]
         W = (platform_wrench(self.inertial, R, pose.points[:, -1], rates, acc.a_com, g)
-             + limb_wrench(self.inertial, pose, vel, acc, g_limbs, self.geometry.spin_on_platform, model)
+             + limb_wrench(self.inertial, pose, vel, acc, g_limbs, self._platform_spin, model)
              - X[_WRENCH])
         solved = actuator_forces(J_m, Z, W)
         improved = model == 'improved'
@@ -353,7 +354,7 @@ class Manipulator:
                 vel = limb_velocity(self.geometry, pose, zero, zero)
                 c, _ = constraints.constraint_normals(self.joints, R, pose, vel, zero)
                 Z = constraints.constraint_wrenches(self.joints, pose, c)
-                J_B, values = constraints.admissible_twist_basis(Z, self.dof)
+                J_B = constraints.admissible_twist_basis(Z, self.dof)
                 J_D = J_m @ J_B
             else:
                 J_D = J_m
