@@ -21,8 +21,10 @@ Outside the points: before the first point's time the trajectory holds the first
 acceleration); after the last point's time it holds the last pose at rest. A one-point trajectory is a set-point:
 every sample is that point, with its own twist and acceleration (zero where it has none).
 
-`sample` takes any number of times (numpy); `sample_at` one time in plain floats (trajectory_scalar.py), which a
-control tick uses. A long trajectory can be built a slice of STEP points at a time (`pause`), beside real-time work.
+`sample` takes any number of times (numpy); `sample_at` one time in plain floats (trajectory_scalar.py), and
+`sample_into` the same into arrays, its segments evaluated in C when given the kernel's sampler: what a control
+tick uses (kernels.sample_path). A long trajectory can be built a slice of STEP points at a time (`pause`), beside
+real-time work.
 """
 
 import numpy as np
@@ -199,5 +201,16 @@ class Trajectory:
     def sample_at(self, t):
         """The sample at one time t (s, a float): (position (3,), quaternion (4,) xyzw, twist (6,), accel (6,)),
         tuples of floats equal to `sample(t)`'s to rounding, computed without numpy (pm_dynamics.trajectory_scalar)
-        in a few microseconds: what a control tick uses. Calls from one thread at a time."""
+        in a few microseconds. Calls from one thread at a time."""
         return self._cursor.sample_at(t)
+
+    def sample_into(self, t, position, quaternion, twist, accel, sampler=None):
+        """`sample_at(t)` written into float arrays position (3,), quaternion (4,), twist (6,), accel (6,); with
+        ``sampler`` (a kernels TrajectorySampler) the segment's polynomials are evaluated in C, the same formulas in
+        the same order (src/trajectory_sample.c). Calls from one thread at a time."""
+        cursor = self._cursor
+        fixed = cursor.fixed_sample(t)
+        if fixed is None and sampler is not None:
+            sampler.sample(cursor.segment_values(), t, position, quaternion, twist, accel)
+            return
+        position[:], quaternion[:], twist[:], accel[:] = cursor.sample_at(t) if fixed is None else fixed

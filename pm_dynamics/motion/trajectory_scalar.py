@@ -1,4 +1,6 @@
-"""One sample of a Trajectory in plain Python floats: `Trajectory.sample_at`, what a control tick uses.
+"""One sample of a Trajectory in plain Python floats: `Trajectory.sample_at`, and the segment bookkeeping of
+`Trajectory.sample_into`, whose C sampler (kernels: src/trajectory_sample.c, what a control tick uses) repeats these
+formulas in the same order.
 
 The formulas of trajectory.py's vectorized `sample` (see there and so3.py): on segment k the six coordinates y = [p, phi]
 follow their Hermite polynomial in s = (t - t_k) / T_k; R = exp([phi]x) R_k, omega = J(phi) phi',
@@ -6,10 +8,12 @@ epsilon = J(phi) phi'' + J'(phi, phi') phi'; before the first point the first po
 the last one at rest. Here they are evaluated for one time with Python floats and tuples: no numpy call, so a
 sample costs ~10 us where `sample` of one time spends ~100 us in numpy's per-call overhead. The polynomials are
 summed in the order `sample` sums them (bitwise the same positions); the rest agrees to rounding (~1e-16 relative:
-numpy's sin, cos and small matrix products round differently).
+numpy's sin, cos and small matrix products round differently). The C sampler gives these numbers exactly.
 """
 
 import math
+
+import numpy as np
 
 from .so3 import _SERIES, _SMALL_ANGLE
 
@@ -69,7 +73,7 @@ class SampleCursor:
     def __init__(self, trajectory):
         self.trajectory = trajectory
         self.times = trajectory.times
-        self.segment, self.t0, self.t1 = -1, math.inf, -math.inf
+        self.segment, self.t0, self.t1, self.values = -1, math.inf, -math.inf, None
         if self.times.size == 1:
             self.fixed = (tuple(trajectory.position[0].tolist()), tuple(trajectory.quaternion[0].tolist()),
                           tuple(trajectory.twist[0].tolist()) if trajectory.twist is not None else _ZERO,
@@ -82,6 +86,12 @@ class SampleCursor:
         self.after = None      # the last segment's pose at s = 1, on first use
 
     def sample_at(self, t):
+        fixed = self.fixed_sample(t)
+        return self._moving(t) if fixed is None else fixed
+
+    def fixed_sample(self, t):
+        """The sample at t if it is a pose at rest (before the first point, after the last) or the one point's, as
+        sample_at gives it; else None, with t's segment loaded (`segment_values`)."""
         if self.fixed is not None:
             return self.fixed
         if not t >= self.start:
@@ -91,7 +101,17 @@ class SampleCursor:
                 position, quaternion, _, _ = self._moving(self.end)
                 self.after = (position, quaternion, _ZERO, _ZERO)
             return self.after
-        return self._moving(t)
+        if not self.t0 <= t < self.t1:
+            self._find(t)
+        return None
+
+    def segment_values(self):
+        """The loaded segment as one float array (42,): the six coordinates' coefficients c_0 .. c_5, coordinate by
+        coordinate, then q0 (xyzw), t0 and the duration T (s): what kernels' TrajectorySampler evaluates."""
+        if self.values is None:
+            self.values = np.array([c for column in self.columns for c in column] + list(self.q0)
+                                   + [self.t0, self.duration])
+        return self.values
 
     def _moving(self, t):
         if not self.t0 <= t < self.t1:
@@ -130,3 +150,4 @@ class SampleCursor:
         self.duration = self.t1 - self.t0
         self.duration2 = self.duration * self.duration
         self.segment = k
+        self.values = None

@@ -4,6 +4,7 @@ the paper's analytic motion (pm_dynamics.paper_example), never against numbers i
 import numpy as np
 import pytest
 
+from pm_dynamics.kernels.sample_path import trajectory_sampler
 from pm_dynamics.motion import paper_example
 from pm_dynamics.motion.so3 import exp_so3, log_so3, matrix_to_quaternion, quaternion_to_matrix
 from pm_dynamics.motion.so3 import left_jacobian_coefficients
@@ -170,14 +171,18 @@ def test_points_that_cannot_be_interpolated_are_refused_with_the_reason(change, 
         Trajectory(**change(points))
 
 
-# -- one sample at a time in plain floats (sample_at, what the node's tick uses) ----------------------------------
+# -- one sample at a time: sample_at in plain floats, sample_into in C (what the node's tick uses) ---------------
 
 SAMPLE_FIELDS = ('position', 'quaternion', 'twist', 'accel')
 
 
+SAMPLER = trajectory_sampler()
+
+
 def assert_sample_at_equals_sample(trajectory, t, tolerance=1e-14):
     """sample_at(t_i) against sample(t): each quantity to `tolerance` of its scale on these samples (rounding: the
-    two evaluate the same formulas in another order)."""
+    two evaluate the same formulas in another order). sample_into, in Python and with the kernel's C sampler, gives
+    sample_at's numbers exactly: the same formulas in the same order, sin and cos from the same C library."""
     batch = trajectory.sample(t)
     one = [trajectory.sample_at(float(ti)) for ti in t]
     for f, field in enumerate(SAMPLE_FIELDS):
@@ -186,6 +191,12 @@ def assert_sample_at_equals_sample(trajectory, t, tolerance=1e-14):
         assert all(type(x) is float for sample in one for x in sample[f])
         scale = max(np.abs(expected).max(), 1e-300)
         np.testing.assert_allclose(got, expected, rtol=0, atol=tolerance * scale, err_msg=field)
+    for sampler in (None, SAMPLER) if SAMPLER is not None else (None,):
+        into = [np.full((t.size, width), np.nan) for width in (3, 4, 6, 6)]
+        for i, ti in enumerate(t):
+            trajectory.sample_into(float(ti), *(array[i] for array in into), sampler)
+        for f, field in enumerate(SAMPLE_FIELDS):
+            np.testing.assert_array_equal(into[f], [sample[f] for sample in one], err_msg=f'{field}, {sampler}')
 
 
 def times_all_over(trajectory, seed, count=80):
@@ -218,8 +229,10 @@ def test_sample_at_of_one_point_is_the_point_exactly():
         for t in (-3.0, float(times[0]), 50.0):
             got = trajectory.sample_at(t)
             batch = trajectory.sample(t)
+            into = (np.empty(3), np.empty(4), np.empty(6), np.empty(6))
+            trajectory.sample_into(t, *into, SAMPLER)
             for f, field in enumerate(SAMPLE_FIELDS):
-                assert got[f] == tuple(getattr(batch, field)[0].tolist())
+                assert got[f] == tuple(getattr(batch, field)[0].tolist()) == tuple(into[f].tolist())
 
 
 @pytest.mark.parametrize('angle', [0.0, 1e-9, 1e-4, 0.3, 0.4999, 0.5001, 2.0, np.pi - 1e-3, np.pi - 1e-7])

@@ -8,6 +8,7 @@
  *       array is C-contiguous: motion float64 (N, 25), the rows of solver.layout.MotionBatch (MOTION_FIELDS);
  *       outputs float64 (N, n) x 4, (N, n, 3) x 2 and status int32 (N,).
  *   PoseKernel            the compiled pose solver (pose_module.c)
+ *   TrajectorySampler     one time of a trajectory's segment (trajectory_sample.c)
  *   layout()              {'reals': ((name, offset, count), ...), 'ints': (...), 'pose_reals': ..., ...}: the packs'
  *                         fields (tables.c)
  *   STATUS_FLAGS, POSE_STATUS_FLAGS   {name: bit value} (tables.c); MOTION_FIELDS ((name, width), ...) in column
@@ -195,7 +196,7 @@ PyMODINIT_FUNC PyInit__kernel(void)
     }
     if (pm_add_status_flags(module) < 0 || pm_add_motion_fields(module) < 0 || pm_add_pose_state_fields(module) < 0
         || PyModule_AddStringConstant(module, "SOURCES_DIGEST", PM_SOURCES_DIGEST) < 0
-        || pm_add_pose_kernel(module) < 0
+        || pm_add_pose_kernel(module) < 0 || pm_add_trajectory_sampler(module) < 0
         || PyModule_AddIntConstant(module, "MAX_LIMBS", PM_MAX_LIMBS) < 0
         || PyModule_AddIntConstant(module, "MAX_JOINTS", PM_MAX_JOINTS) < 0
         || PyModule_AddIntConstant(module, "MAX_NORMALS", PM_MAX_NORMALS) < 0

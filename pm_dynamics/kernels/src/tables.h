@@ -20,4 +20,7 @@ int pm_add_pose_state_fields(PyObject *module);
 /* Adds the PoseKernel type and POSE_STATE_WIDTH to the module (pose_module.c); -1 on error. */
 int pm_add_pose_kernel(PyObject *module);
 
+/* Adds the TrajectorySampler type and SEGMENT_WIDTH to the module (trajectory_sample.c); -1 on error. */
+int pm_add_trajectory_sampler(PyObject *module);
+
 #endif
