@@ -183,16 +183,27 @@ class Manipulator:
         samples solve but some force is beyond its force_limits, policy 'reject'). ValueError — wrong shapes or
         model.
         """
-        model = self._limb_model(model)
+        model = self.limb_model(model)
         batch, single = MotionBatch.from_arrays(position, quaternion, twist, accel, wrench)
         arrays = (self.kernel.result_arrays(batch, model) if self.kernel is not None
                   else pipeline.result_arrays(self.model, batch, model))
+        return self.solve_result(batch, model, single, arrays)
+
+    def solve_result(self, batch, model, single, arrays):
+        """The SolveResult of a MotionBatch's solved pipeline.ResultArrays, the force_limits applied (a
+        ForceLimitError under force_limit_policy 'reject'): how solve and kernels.SamplePath end."""
         limited = None
         if self.model.bounds.force_limited:
             limited = actuators.force_limited(self.model, arrays)
             if limited.problems:
                 raise ForceLimitError(limited.problems, len(arrays.forces))
         return SolveResult(self, batch, model, single, arrays, limited)
+
+    def sample_path(self, projection_tolerance=None):
+        """A kernels.SamplePath: one sample at a time, sampled, projected (with ``projection_tolerance``, m and rad:
+        a mechanism with independent_coordinates) and solved in buffers it owns, what a control tick uses; the
+        results and errors of Trajectory.sample_at, project and solve."""
+        return kernels.SamplePath(self, projection_tolerance)
 
     def complete(self, independent: ArrayLike, rates: ArrayLike, accelerations: ArrayLike, guess=None):
         """Platform motion from the ``independent_coordinates`` (pm_dynamics.pose.completion): the configured
@@ -229,6 +240,11 @@ class Manipulator:
         (pm_dynamics.pose.home); ConfigError if there is none the mechanism takes."""
         return self._pose().home.copy()
 
+    @property
+    def pose_solver(self):
+        """The pose.PoseSolver of complete, project and forward_kinematics (set up on first use)."""
+        return self._pose()
+
     def _pose(self):
         """The PoseSolver, set up on first use (pm_dynamics.pose)."""
         if self._pose_solver is None:
@@ -242,7 +258,7 @@ class Manipulator:
         actuator's friction coefficients and rotor inertia; ``standard_parameters(mechanism)`` is the configured
         theta). Arguments as `solve` (no external wrench: it is not a parameter). Returns (n, p) for one sample,
         (N n, p) for N (row s n + i: limb i at sample s); raises MotionError as `solve` does (solver.regressor)."""
-        model = self._limb_model(model)
+        model = self.limb_model(model)
         batch, _ = MotionBatch.from_arrays(position, quaternion, twist, accel)
         if self._regressor_model is None:
             self._regressor_model = regressor.regressor_model(self.model)
@@ -251,7 +267,7 @@ class Manipulator:
             raise MotionError(problems, len(batch))
         return Y
 
-    def _limb_model(self, model):
+    def limb_model(self, model):
         """The limb kinematics model asked for (None: the configured one); ValueError for another name."""
         model = self.mechanism.model if model is None else model
         if model not in MODELS:

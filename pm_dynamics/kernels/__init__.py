@@ -4,6 +4,7 @@
 it is not, importing this package warns once and the numpy pipeline is the one to use. `CompiledKernel` is
 its Python face; `Status` names the per-sample screen bits; pack.py documents the packed layout. `CompiledPose`
 (with `PoseStatus`, pose_pack.py) is the same for pm_dynamics.pose: completion and forward kinematics.
+`SamplePath` is a control tick's path through both, one sample at a time in buffers it owns.
 """
 
 import warnings
@@ -13,6 +14,7 @@ from .compiled import CompiledKernel, KernelOutputs
 from .pack import PackedMechanism, pack_model
 from .pose import CompiledPose, PoseOutputs
 from .pose_pack import pack_pose
+from .sample_path import SampleProjector, SamplePath
 from .status import PoseStatus, Status
 
 available = extension.module is not None
@@ -22,5 +24,5 @@ if not available:
                   'will be used. Reinstall the package with a C compiler (pip install, make, colcon build) to '
                   'build it.', RuntimeWarning, stacklevel=2)
 
-__all__ = ['CompiledKernel', 'CompiledPose', 'KernelOutputs', 'PackedMechanism', 'PoseOutputs', 'PoseStatus', 'Status',
-           'available', 'pack_model', 'pack_pose']
+__all__ = ['CompiledKernel', 'CompiledPose', 'KernelOutputs', 'PackedMechanism', 'PoseOutputs', 'PoseStatus',
+           'SamplePath', 'SampleProjector', 'Status', 'available', 'pack_model', 'pack_pose']

@@ -39,6 +39,8 @@ class CompiledPose:
         self.pack = pack_pose(solver)
         compiled = extension.module.PoseKernel(kernel.pack.reals, kernel.pack.ints, self.pack.reals, self.pack.ints)
         self._complete, self._forward, self._project = compiled.complete, compiled.forward, compiled.project
+        # The kernel's own call, into the caller's arrays (src/pose_module.c; SamplePath's tick path).
+        self.project_into = compiled.project
         self.limb_count = kernel.limb_count
         self.dependent_count = int(self.pack.field('dependent_count')[0])
         self.state_width = extension.module.POSE_STATE_WIDTH

@@ -9,8 +9,8 @@ can be followed. It is done
 - at a trajectory's intake (intake.checked_trajectory), in batches continued from sample to sample
   (`projected_probe`): the motion the ticks will sample at its points and halfway between them, interpolated from
   the points as they were sent (linear, cubic or quintic: trajectory.py), then projected;
-- at every tick, on the sampled motion of the trajectory, and at the receipt of every stream sample
-  (`SampleProjection`: each from the previous one's solution).
+- at every tick, on the sampled motion of the trajectory (kernels.SamplePath), and at the receipt of every stream
+  sample (`StreamProjection`): each from the previous one's solution (kernels.SampleProjector).
 
 So the node follows the independent coordinates of the trajectory it was sent, interpolated as for any mechanism.
 
@@ -25,6 +25,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import MotionError
+from ..kernels import SampleProjector
 
 
 def projects(manipulator):
@@ -39,36 +40,23 @@ def reason(err):
                      for problem in err.problems)
 
 
-class SampleProjection:
-    """Samples projected one after the other (a node's ticks, or its stream samples), each from the solution of the
-    last one projected (the first from home_pose). A sample that does not project so is tried once more from
-    home_pose (the input may have jumped: a new trajectory, a stream after a pause) before it is refused."""
+class StreamProjection:
+    """Stream samples projected at their receipt, each from the last one's solution (kernels.SampleProjector: the
+    ticks' projection); raises ValueError with the reason (streams.PoseStreams.project)."""
 
     def __init__(self, manipulator, tolerance):
-        self.project, self.tolerance = manipulator.project, tolerance
-        self.last = None          # the PoseSolution of the last sample projected
+        self.projector = SampleProjector(manipulator, tolerance)
 
     def __call__(self, position, quaternion, twist, accel):
-        """(position (3,), quaternion (4,), twist (6,), accel (6,)) of the projected motion of one sample, arrays;
-        raises MotionError (the reasons from home_pose) when it is beyond the tolerance or cannot be completed."""
+        """(position (3,), quaternion (4,), twist (6,), accel (6,)) of the projected motion of one sample, arrays."""
+        for array, values in zip(self.projector.given, (position, quaternion, twist, accel)):
+            array[:] = values
+        projected = (np.empty(3), np.empty(4), np.empty(6), np.empty(6))
         try:
-            solution = self.project(position, quaternion, twist, accel, self.tolerance, self.last)
-        except MotionError:
-            if self.last is None:
-                raise
-            solution = self.project(position, quaternion, twist, accel, self.tolerance, None)   # home_pose
-        self.last = solution
-        return solution.position, solution.quaternion, solution.twist, solution.accel
-
-
-class StreamProjection(SampleProjection):
-    """The same for stream samples at their receipt: raises ValueError with the reason (streams.PoseStreams.project)."""
-
-    def __call__(self, position, quaternion, twist, accel):
-        try:
-            return super().__call__(position, quaternion, twist, accel)
+            self.projector.project_into(*projected)
         except MotionError as err:
             raise ValueError(reason(err)) from None
+        return projected
 
 
 def set_up(node, tolerance):
@@ -76,7 +64,7 @@ def set_up(node, tolerance):
     streams' samples when its mechanism `projects`; else node.projection_tolerance is None: input taken as it is."""
     node.projection_tolerance = tolerance if projects(node.manipulator) else None
     if node.projection_tolerance is not None:
-        node.tick.project = SampleProjection(node.manipulator, tolerance)
+        node.tick.path, node.tick.projects = node.manipulator.sample_path(tolerance), True
         node.streams.project = StreamProjection(node.manipulator, tolerance)
 
 

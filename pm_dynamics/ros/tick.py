@@ -3,9 +3,10 @@
 The efforts published (JointState.effort, the Float64MultiArray command) are the quantity the node's effort_output
 names (`efforts_of`): the rigid-body forces, the actuator forces or the motor torques of the solve.
 
-Per tick: one `Trajectory.sample_at` (plain floats; for a lower-mobility mechanism with independent_coordinates
-then projected onto its motion, lower_mobility: part of the sampling time), one `Manipulator.solve`, the results
-written into messages serialized once (efforts_cdr: their stamp and float64 arrays rewritten in place, the
+Per tick, through the kernel's SamplePath (buffers it owns; the results and errors of Trajectory.sample_at,
+Manipulator.project and Manipulator.solve): the trajectory sampled at the tick's time (for a lower-mobility mechanism
+with independent_coordinates then projected onto its motion, lower_mobility: part of the sampling time), solved; the
+results written into messages serialized once (efforts_cdr: their stamp and float64 arrays rewritten in place, the
 bytes handed to rclpy's publish, which then converts nothing), one publish per output; then the further outputs
 (`extras`: the rolling JointTrajectory of a stream, when configured). A tick whose sample cannot be solved publishes
 nothing: its consumers keep the last good command. So does a tick whose forces are beyond their force_limits under
@@ -37,7 +38,9 @@ class EffortTick:
 
     def __init__(self, node, efforts_pub, command_pub, stats):
         self.node, self.efforts_pub, self.command_pub, self.stats = node, efforts_pub, command_pub, stats
-        self.solve, self.clock, self.logger = node.manipulator.solve, node.get_clock(), node.get_logger()
+        self.clock, self.logger = node.get_clock(), node.get_logger()
+        self.path = node.manipulator.sample_path()    # lower_mobility.set_up: one that projects
+        self.projects = False                         # whether trajectory samples are projected
         self.efforts_of = efforts_of(node.effort_output)
         self.names = list(node.manipulator.names)
         self.joint_state = SerializedJointState(self.names)        # ~/efforts: sensor_msgs/JointState
@@ -47,7 +50,6 @@ class EffortTick:
         self.refused_at_limits, self.saturated, self.last_saturated = 0, 0, 'none'
         self.last_result, self.last_pose = None, None
         self.extras = ()      # further outputs after the efforts: extra(state, result, now) (joint_trajectory)
-        self.project = None   # a lower-mobility mechanism's: lower_mobility.SampleProjection of trajectory samples
         self.first_efforts_delay, self.reported = None, None   # delay of the last accepted trajectory
 
     def __call__(self):
@@ -63,17 +65,16 @@ class EffortTick:
             if state.trajectory is at_rest:
                 self.logger.info('set-point timed out (setpoint_timeout): holding its pose at rest')
         t = (now - state.start_ns) * 1e-9
-        position, quaternion, twist, accel = state.trajectory.sample_at(t)
-        if self.project is not None and isinstance(state.trajectory, Trajectory):   # (stream samples: at receipt)
-            try:
-                position, quaternion, twist, accel = self.project(position, quaternion, twist, accel)
-            except MotionError as err:
-                return self._failed(began, time.perf_counter(),
-                                    describe_first(err.problems, lambda _: (f't = {t:.6g} s', None)))
+        path = self.path
+        try:       # a stream sample was projected at its receipt
+            path.sample(state.trajectory, t, self.projects and isinstance(state.trajectory, Trajectory))
+        except MotionError as err:
+            return self._failed(began, time.perf_counter(),
+                                describe_first(err.problems, lambda _: (f't = {t:.6g} s', None)))
         sampled = time.perf_counter()
         wrench = node.wrench if node.wrench is not None and now - node.wrench_ns <= node.wrench_timeout_ns else None
         try:
-            result = self.solve(position, quaternion, twist, accel, wrench, model=node.model)
+            result = path.solve(wrench, node.model)
         except MotionError as err:     # ForceLimitError (policy reject) included: nothing beyond a limit goes out
             self.refused_at_limits += isinstance(err, ForceLimitError)
             return self._failed(began, sampled, describe_first(err.problems, lambda _: (f't = {t:.6g} s', None)))
@@ -93,7 +94,8 @@ class EffortTick:
         for extra in self.extras:
             extra(state, result, now)
         done = time.perf_counter()
-        self.last_result, self.last_pose, self.stamp_ns = result, (position, quaternion), now
+        self.last_pose = path.motion[0].copy(), path.motion[1].copy()
+        self.last_result, self.stamp_ns = result, now
         self.published += 1
         if state is not self.reported:
             self.reported = state

@@ -1,5 +1,6 @@
 """The node's projection of a lower-mobility mechanism's input (pm_dynamics.ros.lower_mobility), in this process: which
-mechanisms project, one sample after another (continued, retried from home_pose), and the trajectory intake's check
+mechanisms project, stream samples at their receipt (one after another: kernels.SampleProjector, tested in
+test/kernels/test_sample_path.py), and the trajectory intake's check
 of projected motion (intake.checked_trajectory): cubic and linear trajectories taken, refusals naming the point or the
 time between points, across slices too. Compared with Manipulator.project and complete called here."""
 
@@ -11,7 +12,7 @@ from pm_dynamics.model import load_parameter_file
 from pm_dynamics.motion import paper_example
 from pm_dynamics.motion.trajectory import STEP, Trajectory
 from pm_dynamics.ros.intake import checked_trajectory
-from pm_dynamics.ros.lower_mobility import SampleProjection, StreamProjection, projects
+from pm_dynamics.ros.lower_mobility import StreamProjection, projects
 from pm_dynamics.ros.trajectory_cdr import TrajectoryPoints
 
 from ros_helpers import CONFIG
@@ -43,53 +44,20 @@ def test_only_lower_mobility_mechanisms_with_independent_coordinates_project(pap
     assert not projects(Manipulator.from_yaml(CONFIG / 'stewart_6ups.yaml'))  # 6 DOF: every motion is one it makes
 
 
-class Recording:
-    """A manipulator whose project() is the paper's, recording each guess; with `refuse_guesses`, a call with a
-    guess fails (as when the last solution is too far from the new sample)."""
-
-    def __init__(self, manipulator, refuse_guesses=False):
-        self.manipulator, self.refuse_guesses, self.guesses = manipulator, refuse_guesses, []
-
-    def project(self, *args):
-        self.guesses.append(args[-1])
-        if self.refuse_guesses and args[-1] is not None:
-            raise MotionError([], 1)
-        return self.manipulator.project(*args)
-
-
 def sample(t):
     m = paper_example.motion(np.array([t]))
     return m.position[0] + [2e-4, 0.0, 0.0], m.quaternion[0], m.twist[0], m.accel[0]   # x off the motion
 
 
-def test_samples_are_projected_each_from_the_last_and_retried_from_home(paper):
-    recording = Recording(paper)
-    projection = SampleProjection(recording, TOLERANCE)
-    for k, t in enumerate((1.0, 1.01, 1.02)):
-        position, quaternion, twist, accel = projection(*sample(t))
-        expected = paper.project(*sample(t), TOLERANCE)
-        for value, reference in zip((position, quaternion, twist, accel),
-                                    (expected.position, expected.quaternion, expected.twist, expected.accel)):
-            np.testing.assert_allclose(value, reference, rtol=0, atol=1e-12)
-        assert (recording.guesses[-1] is None) == (k == 0)
-    assert recording.guesses[-1] is not None and recording.guesses[-1] is not projection.last
-
-    recording.refuse_guesses = True        # the last solution does not lead to the new sample: from home then
-    before = len(recording.guesses)
-    position, *_ = projection(*sample(1.5))
-    assert recording.guesses[before] is not None and recording.guesses[before + 1] is None
-    np.testing.assert_allclose(position, paper.project(*sample(1.5), TOLERANCE).position, rtol=0, atol=1e-12)
-
-    kept = projection.last
-    far = sample(1.6)
-    with pytest.raises(MotionError, match='beyond the projection tolerance'):
-        projection(far[0] + [0.01, 0.0, 0.0], *far[1:])
-    assert projection.last is kept        # a refused sample leaves the last good solution
-
-
-def test_a_stream_sample_beyond_the_tolerance_is_refused_in_one_line():
+def test_stream_samples_are_projected_and_one_beyond_the_tolerance_is_refused_in_one_line(paper):
+    projection = StreamProjection(paper, TOLERANCE)
+    previous = None
+    for t in (1.0, 1.01, 1.02):
+        got = projection(*sample(t))
+        previous = paper.project(*sample(t), TOLERANCE, previous)
+        for value, name in zip(got, ('position', 'quaternion', 'twist', 'accel')):
+            np.testing.assert_allclose(value, getattr(previous, name), rtol=0, atol=1e-12, err_msg=name)
     position, quaternion, twist, accel = sample(2.0)
-    projection = StreamProjection(Manipulator.from_yaml(CONFIG / 'up_spr_spu.yaml'), TOLERANCE)
     with pytest.raises(ValueError) as caught:
         projection(position + [0.005, 0.0, 0.0], quaternion, twist, accel)
     assert not isinstance(caught.value, MotionError)

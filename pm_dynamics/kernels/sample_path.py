@@ -1,0 +1,151 @@
+"""SamplePath: one sample at a time, through buffers it owns, for a control tick: a trajectory sampled at one time,
+projected onto a lower-mobility mechanism's motion (when asked), then solved, each stage by the compiled kernel.
+
+The results are those of `Trajectory.sample_at`, `Manipulator.project` and `Manipulator.solve` (the same equations
+in C: src/trajectory_sample.c, pose_project.c, sample.c) without their Python faces, which parse their arguments
+and make their arrays on every call: a tick's three stages cost ~6 us in C where those calls cost ~45 us. A sample the
+kernel flags is given to those calls, which word the MotionError as always (or solve it, where only the kernel's
+screen doubted), so a tick refuses what `solve` refuses, with its words. Without the compiled kernel the path is
+those calls.
+
+The buffers: ``row`` (1, 25), one solver.layout.MotionBatch row (position, twist, accel, quaternion, wrench), into
+which the sample is written (or the projected sample); a projection's given sample in SampleProjector.given.
+"""
+
+import numpy as np
+
+from ..errors import MotionError
+from ..motion.so3 import _SERIES, _SMALL_ANGLE
+from ..motion.trajectory import Trajectory
+from ..solver.layout import FIELDS, WIDTH, MotionBatch
+from ..solver.pipeline import ResultArrays
+from . import extension
+
+
+def trajectory_sampler():
+    """The kernel's TrajectorySampler (Trajectory.sample_into's segments in C), with so3's series constants; None
+    without the compiled extension."""
+    if extension.module is None:
+        return None
+    return extension.module.TrajectorySampler(np.ascontiguousarray(_SERIES, dtype=float).ravel(), _SMALL_ANGLE)
+
+
+def _row_views(row):
+    """{field: view} of the one-sample row (1, WIDTH), in solver.layout.FIELDS' columns."""
+    views, start = {}, 0
+    for name, width in FIELDS:
+        views[name] = row[0, start:start + width]
+        start += width
+    return views
+
+
+class SampleProjector:
+    """Samples projected one after the other onto the mechanism's motion with the independent coordinates of each
+    (Manipulator.project), each from the last one's solution, the first from home_pose. A sample that does not
+    project so is tried once more from home_pose (the input may have jumped: a new trajectory, a stream after a
+    pause) before it is refused with Manipulator.project's MotionError from home_pose.
+
+    Write the sample into ``given`` (position (3,), quaternion (4,), twist (6,), accel (6,)), then `project_into`."""
+
+    def __init__(self, manipulator, tolerance):
+        self.manipulator, self.tolerance = manipulator, float(tolerance)
+        self.given = (np.zeros(3), np.zeros(4), np.zeros(6), np.zeros(6))
+        self.solver = manipulator.pose_solver
+        if self.solver.names is None:       # no independent_coordinates: project's ConfigError says so
+            manipulator.project(*self.given, self.tolerance)
+        self.kernel = self.solver.kernel           # kernels.CompiledPose, or None: Manipulator.project each time
+        self.last = None                           # without the kernel: the last PoseSolution
+        if self.kernel is not None:
+            self.home = self._state(None)
+            self.state = self.home.copy()          # where the next sample continues from (the kernel updates it)
+            self.coordinates, self.rates, self.accelerations = np.empty(6), np.empty(6), np.empty(6)
+            self.distance, self.status = np.empty(2), np.empty(1, np.int32)
+
+    def _state(self, guess):
+        start = self.solver.start(guess, 'complete')
+        return self.kernel.state(start.coordinates, start.rotation, start.known, start.sensitivity)
+
+    def project_into(self, position, quaternion, twist, accel):
+        """Project ``given`` into these arrays (the projected motion); raises MotionError."""
+        outputs = (position, quaternion, twist, accel)
+        if self.kernel is None:
+            solution = self._projected()
+        elif self._from(self.state, outputs):
+            return
+        else:
+            home = self.home.copy()
+            if self._from(home, outputs):
+                self.state[:] = home
+                return
+            # Not from home_pose either: the library words it (or projects it, where only the kernel's screens
+            # doubted); the state stays the last good sample's.
+            solution = self.manipulator.project(*self.given, self.tolerance, None)
+            self.state[:] = self._state(solution)
+        for array, values in zip(outputs, (solution.position, solution.quaternion, solution.twist, solution.accel)):
+            array[:] = values
+
+    def _from(self, state, outputs):
+        """Whether the kernel projected ``given`` from ``state`` (updated) within the tolerance, into ``outputs``."""
+        distance, tolerance = self.distance, self.tolerance
+        return (not self.kernel.project_into(*self.given, state, *outputs, self.coordinates, self.rates,
+                                             self.accelerations, distance, self.status)
+                and distance[0] <= tolerance and distance[1] <= tolerance)
+
+    def _projected(self):
+        try:
+            solution = self.manipulator.project(*self.given, self.tolerance, self.last)
+        except MotionError:
+            if self.last is None:
+                raise
+            solution = self.manipulator.project(*self.given, self.tolerance, None)     # from home_pose
+        self.last = solution
+        return solution
+
+
+class SamplePath:
+    """The tick's path of `manipulator` (a Manipulator); with ``projection_tolerance`` (m, rad) its trajectory
+    samples can be projected (a lower-mobility mechanism with independent_coordinates: SampleProjector)."""
+
+    def __init__(self, manipulator, projection_tolerance=None):
+        self.manipulator, self.kernel = manipulator, manipulator.kernel
+        self.row = np.zeros((1, WIDTH))
+        self.fields = _row_views(self.row)
+        self.motion = tuple(self.fields[name] for name in ('position', 'quaternion', 'twist', 'accel'))
+        self.batch = MotionBatch(self.row)
+        self.sampler = trajectory_sampler() if self.kernel is not None else None
+        self.projector = None if projection_tolerance is None else SampleProjector(manipulator, projection_tolerance)
+
+    def sample(self, source, t, project=False):
+        """Write `source`'s sample at time t (s) into the row: a Trajectory's (Trajectory.sample_into), or what
+        source.sample_at(t) gives (position, quaternion, twist, accel) for anything else; projected first if
+        ``project`` (and a projection_tolerance was given: else ValueError). Raises MotionError as project does."""
+        if project and self.projector is None:
+            raise ValueError('this SamplePath projects nothing: make it with a projection_tolerance')
+        projector = self.projector if project else None
+        into = self.motion if projector is None else projector.given
+        if isinstance(source, Trajectory):
+            source.sample_into(t, *into, self.sampler)
+        else:
+            for array, values in zip(into, source.sample_at(t)):
+                array[:] = values
+        if projector is not None:
+            projector.project_into(*self.motion)
+
+    def motion_copy(self):
+        """(position, quaternion, twist, accel) of the row's sample (copies): as sampled, or projected."""
+        return tuple(array.copy() for array in self.motion)
+
+    def solve(self, wrench=None, model=None):
+        """Manipulator.solve of the row's sample, loaded by ``wrench`` (6,) or None (zero); ``model`` as for solve.
+        Returns the SolveResult of one sample; raises MotionError (ForceLimitError included) as solve does."""
+        self.fields['wrench'][:] = 0.0 if wrench is None else wrench
+        model = self.manipulator.limb_model(model)
+        manipulator = self.manipulator
+        if self.kernel is not None:
+            out = self.kernel.outputs(1)
+            if not self.kernel.solve_into(self.batch, model == 'improved', out):
+                arrays = ResultArrays(out.lengths, out.velocities, out.accelerations, out.forces, out.limb_omega,
+                                      out.limb_epsilon)
+                return manipulator.solve_result(MotionBatch(self.row.copy()), model, True, arrays)
+        position, quaternion, twist, accel = self.motion_copy()
+        return manipulator.solve(position, quaternion, twist, accel, self.fields['wrench'].copy(), model)
