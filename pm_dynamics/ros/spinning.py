@@ -8,7 +8,13 @@ nodes do not use. Its spin() without a timeout busy-waits and starves the timers
 stop it), so it is spun in steps with a timeout: spin_until_future_complete of a future that never completes, which
 dispatches every event of the step in C++ (spin_once would come back to Python, and take the interpreter lock, after
 each callback). The package's executables take signals as a stop.StopRequest and pass it as `done`.
+
+Before spinning, the objects made so far (the imports, rclpy, the node: ~40 000 tracked by the garbage collector) are
+frozen (gc.freeze): a full collection, which holds the interpreter lock while it scans them all, took 14-25 ms here,
+a stall of 14-25 ticks at 1 kHz; frozen, they are never scanned again, and a collection scans only what came after.
 """
+
+import gc
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -23,6 +29,7 @@ def spin(node, done=None):
     then destroy it and shut rclpy down. Both ways are a clean stop."""
     executor, never = EventsExecutor(), Future()
     executor.add_node(node)
+    gc.freeze()
     try:
         while rclpy.ok() and not (done is not None and done()):
             executor.spin_until_future_complete(never, timeout_sec=SPIN_STEP_S)

@@ -1,6 +1,7 @@
 """The node's trajectory intake (pm_dynamics.ros.intake) in this process, with a stand-in for the subscription: the
 latest message wins, checked messages are handed over whole, refusals name the point, across slices too."""
 
+import os
 import threading
 import time
 
@@ -14,7 +15,7 @@ from pm_dynamics.motion import paper_example
 from pm_dynamics.model import load_parameter_file
 from pm_dynamics.ros.conversions import trajectory_message
 from pm_dynamics.ros.demo_publisher import paper_trajectory_message
-from pm_dynamics.ros.intake import (TrajectoryIntake, checked_trajectory, ends_in_the_past,
+from pm_dynamics.ros.intake import (INTAKE_NICE_INCREMENT, TrajectoryIntake, checked_trajectory, ends_in_the_past,
                                     point_limit_problems)
 from pm_dynamics.ros.trajectory_cdr import decode_trajectory
 from pm_dynamics.motion.trajectory import STEP, Trajectory
@@ -231,3 +232,25 @@ def test_a_points_own_implausible_value_is_reported_at_that_point_not_where_it_o
     with pytest.raises(ValueError, match=r'^point 1: the angular velocity \|omega\| = 1e\+300 rad/s is beyond '
                                          r'limits.angular_velocity = 10 rad/s \(and 1 more problems\)$'):
         checked_trajectory(points, paper, 'improved', lambda: None)
+
+
+def nice_of(thread_id):
+    """The nice value of a thread of this process (/proc/self/task/<id>/stat, field 19)."""
+    with open(f'/proc/self/task/{thread_id}/stat') as stat:
+        return int(stat.read().rsplit(')', 1)[1].split()[16])
+
+
+@pytest.mark.skipif(not hasattr(os, 'setpriority') or not os.path.exists('/proc/self/task'),
+                    reason='per-thread nice values are Linux\'s')
+def test_the_intake_thread_runs_at_a_lower_priority_than_the_ticks(paper):
+    main = nice_of(threading.get_native_id())
+    subscription = Messages([])
+    intake = TrajectoryIntake(Node(paper), subscription, lambda accepted: True, lambda reason: None)
+    try:
+        deadline = time.monotonic() + 10.0
+        while nice_of(intake._thread.native_id) == main and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert nice_of(intake._thread.native_id) == min(19, main + INTAKE_NICE_INCREMENT)
+        assert nice_of(threading.get_native_id()) == main          # the ticks' thread keeps its own
+    finally:
+        intake.stop()
