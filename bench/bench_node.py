@@ -11,6 +11,9 @@ paper's example following the paper's 100 Hz trajectory) for the same time. Prin
 
 - achieved tick rate and period p50/p99: bare timers (their callbacks' clock) and node (its efforts' stamps);
 - CPU per tick, from /proc (the node: all its threads) or getrusage (the bare timers);
+- the machine's baseline for the compute: the library part of a tick (tick_work: sampling, projection, solve,
+  message fill; no ROS) timed in a hot loop and in the callback of a bare timer at that rate: what running after an
+  idle wait costs on this machine (cold caches, a descheduled virtual CPU), in the same run;
 - compute per tick (sample + solve + message fill + publish) p50/p99, and each part's, from the node's diagnostics
   windows (0.5 s each: median of the windows' p50 and p99; the worst window's p99 in brackets);
 - trajectory intake: for a one-point set-point and for trajectories of --points points (the paper's motion, each
@@ -81,6 +84,63 @@ def bare_timer(rate_hz, seconds, executor_name):
     print(json.dumps(result))
 
 
+def tick_work():
+    """The library part of a tick of the shipped paper config, without ROS: (work(k) for the k-th tick, its
+    description): the node's SamplePath sampling (projected) and solving the paper's 100 Hz trajectory at k ms, and
+    the efforts message filled."""
+    from pm_dynamics import Manipulator
+    from pm_dynamics.motion import paper_example
+    from pm_dynamics.motion.trajectory import Trajectory
+    from pm_dynamics.ros.efforts_cdr import SerializedJointState
+    from pm_dynamics.tolerances import DEFAULT_PROJECTION_TOLERANCE
+    from ros_helpers import CONFIG
+    manipulator = Manipulator.from_yaml(CONFIG / 'up_spr_spu.yaml')
+    times = np.arange(1001) / 100.0
+    m = paper_example.motion(times)
+    trajectory = Trajectory(times, m.position, m.quaternion, m.twist, m.accel)
+    path = manipulator.sample_path(DEFAULT_PROJECTION_TOLERANCE)
+    message = SerializedJointState(list(manipulator.names))
+
+    def work(k):
+        path.sample(trajectory, (k % 9000) * 1e-3, True)
+        result = path.solve()
+        message.fill(k, result.lengths.tolist(), result.velocities.tolist(), result.forces.tolist())
+    return work
+
+
+def work_timer(rate_hz, seconds):
+    """Child mode: the machine's baseline for the node's compute. The same tick_work, timed (perf_counter) in the
+    callback of a bare rclpy timer at rate_hz (EventsExecutor, the node's) and in a hot loop; prints both."""
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+    from rclpy.task import Future
+    work, durations = tick_work(), []
+
+    def callback():
+        began = time.perf_counter()
+        work(len(durations))
+        durations.append(time.perf_counter() - began)
+    rclpy.init()
+    node = rclpy.create_node('bench_work_timer')
+    node.create_timer(1.0 / rate_hz, callback)
+    executor, never = EventsExecutor(), Future()
+    executor.add_node(node)
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        executor.spin_until_future_complete(never, timeout_sec=0.1)
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown()
+    timed = np.array(durations[20:]) * 1e6
+    hot = []
+    for k in range(2000):
+        began = time.perf_counter()
+        work(k)
+        hot.append(time.perf_counter() - began)
+    print(json.dumps({'timer_p50': float(np.percentile(timed, 50)), 'timer_p99': float(np.percentile(timed, 99)),
+                      'hot_p50': float(np.percentile(hot, 50) * 1e6), 'hot_p99': float(np.percentile(hot, 99) * 1e6)}))
+
+
 def period_statistics(stamps_ns):
     periods = np.diff(stamps_ns) * 1e-6
     return {'rate': (len(stamps_ns) - 1) / ((stamps_ns[-1] - stamps_ns[0]) * 1e-9),
@@ -88,9 +148,12 @@ def period_statistics(stamps_ns):
 
 
 def run_bare_timer(rate_hz, seconds, domain, executor_name):
+    """A bare timer child (executor_name: one of EXECUTORS, or 'work': work_timer); its printed figures."""
     from ros_helpers import ros_environment
-    out = subprocess.run([sys.executable, __file__, '--bare-timer', str(rate_hz), str(seconds), executor_name],
-                         capture_output=True, text=True, env=ros_environment(domain), check=True)
+    mode = ['--work-timer', str(rate_hz), str(seconds)] if executor_name == 'work' else [
+        '--bare-timer', str(rate_hz), str(seconds), executor_name]
+    out = subprocess.run([sys.executable, __file__] + mode, capture_output=True, text=True,
+                         env=ros_environment(domain), check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -332,10 +395,13 @@ def main():
     parser.add_argument('--projection', action='store_true',
                         help='measure the projection of a lower-mobility mechanism\'s input instead (docstring)')
     parser.add_argument('--bare-timer', nargs=3, metavar=('RATE', 'SECONDS', 'EXECUTOR'), help=argparse.SUPPRESS)
+    parser.add_argument('--work-timer', nargs=2, metavar=('RATE', 'SECONDS'), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.bare_timer:
         rate, seconds, executor = options.bare_timer
         return bare_timer(float(rate), float(seconds), executor)
+    if options.work_timer:
+        return work_timer(*map(float, options.work_timer))
 
     if options.projection:
         return projection_runs(options)
@@ -349,7 +415,7 @@ def main():
           + (f'; node parameters {" ".join(options.node_param)}' if options.node_param else ''))
     for rate in options.rates:
         domain = unique_domain_id()
-        bare = {name: run_bare_timer(rate, options.seconds, domain, name) for name in EXECUTORS}
+        bare = {name: run_bare_timer(rate, options.seconds, domain, name) for name in EXECUTORS + ('work',)}
         ticks, compute, failed, arrivals = run_node(rate, options.seconds, domain, options.points, options.repeats,
                                                     options.stream_rate, options.node_param, params_file)
         events = bare['EventsExecutor']
@@ -369,6 +435,11 @@ def main():
             part50, part99, _ = compute[name]
             print(f'    {name:18s} p50 {part50 * 1e3:6.1f} us  p99 {part99 * 1e3:6.1f} us  '
                   f'({100 * part50 / p50:.0f} % of the compute p50)')
+        work = bare['work']
+        print(f'  machine baseline     the tick\'s library work of the paper config (sampling + projection + solve + '
+              f'message fill, no ROS): {work["hot_p50"]:.1f} / {work["hot_p99"]:.1f} us p50/p99 in a hot loop, '
+              f'{work["timer_p50"]:.1f} / {work["timer_p99"]:.1f} us in a bare {rate:g} Hz timer\'s callback (woken '
+              'from an idle wait)')
         if arrivals:
             print('  trajectory intake    take -> first efforts (node) median (max); largest interval between efforts '
                   'from publishing to 50 ms after its first efforts, max over messages (quiet: in the 0.3 s before)')
@@ -381,28 +452,25 @@ def main():
 
 
 def tick_calls_in_process(kind, projected, ticks=4000, rate_hz=1000.0):
-    """The tick's own calls in this process, without ROS (us per tick, median of 5 rounds): sample_at of the paper's
-    100 Hz `kind` trajectory along its first 4 s, then (lower_mobility.SampleProjection, as the tick does when
-    `projected`) the projection, then solve."""
+    """The tick's own calls in this process, without ROS (us per tick, median of 5 rounds): the tick's SamplePath
+    (kernels.sample_path) sampling the paper's 100 Hz `kind` trajectory along its first 4 s, projecting it when
+    `projected` (as the tick does), then solving."""
     from pm_dynamics import Manipulator
     from pm_dynamics.motion import paper_example
     from pm_dynamics.motion.trajectory import Trajectory
-    from pm_dynamics.ros.lower_mobility import SampleProjection
     from pm_dynamics.tolerances import DEFAULT_PROJECTION_TOLERANCE
     from ros_helpers import CONFIG
     manipulator = Manipulator.from_yaml(CONFIG / 'up_spr_spu.yaml')
     times = np.arange(1001) / 100.0
     m = paper_example.motion(times)
     trajectory = Trajectory(times, m.position, m.quaternion, m.twist, m.accel if kind == 'quintic' else None)
-    project = SampleProjection(manipulator, DEFAULT_PROJECTION_TOLERANCE) if projected else None
+    path = manipulator.sample_path(DEFAULT_PROJECTION_TOLERANCE if projected else None)
     rounds = []
     for _ in range(5):
         began = time.perf_counter()
         for k in range(ticks):
-            sample = trajectory.sample_at(k / rate_hz)
-            if project is not None:
-                sample = project(*sample)
-            manipulator.solve(*sample)
+            path.sample(trajectory, k / rate_hz, projected)
+            path.solve()
         rounds.append((time.perf_counter() - began) / ticks * 1e6)
     return statistics.median(rounds)
 
@@ -419,7 +487,7 @@ def projection_runs(options):
           f'{DIAGNOSTICS_PERIOD:g} s diagnostics windows of their p50 / p99)')
     alone = {(kind, projected): tick_calls_in_process(kind, projected)
              for kind, projected in (('quintic', False), ('quintic', True), ('cubic', True))}
-    print(f'  in this process, without ROS, sample_at + (projection +) solve per tick: quintic '
+    print(f'  in this process, without ROS, the tick\'s SamplePath: sample (+ projection) + solve per tick: quintic '
           f'{alone["quintic", False]:.1f} us, projected {alone["quintic", True]:.1f} us; cubic projected '
           f'{alone["cubic", True]:.1f} us')
     with tempfile.TemporaryDirectory() as directory:
@@ -436,8 +504,7 @@ def projection_runs(options):
                                                      kind=kind)
                 (c50, c99, _), (s50, s99, _), (v50, v99, _) = (compute[name] for name in ('compute', 'sampling',
                                                                                            'solve'))
-                # (Projected, solve gets numpy arrays rather than sample_at's tuples: part of its conversion moves into
-                # the sampling time; sampling + solve is the projection's cost.)
+                # (sampling + solve against the baseline's is the projection's cost.)
                 baseline = baseline or (c50, s50 + v50)
                 print(f'  {label:24s} {ticks["rate"]:8.1f} {ticks["cpu_per_tick_us"]:6.0f} us {c50 * 1e3:7.1f}/'
                       f'{c99 * 1e3:5.1f} us {s50 * 1e3:8.1f}/{s99 * 1e3:5.1f} us {v50 * 1e3:6.1f}/{v99 * 1e3:5.1f} us'
