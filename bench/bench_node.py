@@ -4,6 +4,7 @@
                                                                 [--points 1001 10000] [--repeats 3]
                                                                 [--stream-rate HZ] [--node-param NAME:=VALUE ...]
                                                                 [--params FILE] [--projection]
+                                                                [--fastdds-profile FILE]
 
 For each rate, in one run: bare rclpy timers at that rate (their own processes, nothing in the callback but reading
 the clock), on the EventsExecutor the node uses and on SingleThreadedExecutor, then the node (its own process, the
@@ -24,6 +25,10 @@ more parameters of the node, e.g. joint_trajectory_topic:=/jtc/joint_trajectory 
 sample is then part of the ticks' publish time). --params FILE: the node's parameter file (default the paper's
 config/up_spr_spu.yaml), e.g. one with friction and transmissions to time effort_output:=actuator_force or
 motor_torque (the efforts the intake's figures wait for are then that quantity).
+
+--fastdds-profile FILE: each rate's node runs four times, alternately without and with FILE as its Fast DDS XML
+profile (FASTRTPS_DEFAULT_PROFILES_FILE, the name Fast DDS 2.x reads, in the node's environment only; this process's
+peers keep the defaults), each run's figures labelled: the machine's noise is seen between the runs of one kind.
 
 --projection: the cost of projecting a lower-mobility mechanism's input (pm_dynamics.ros.lower_mobility), in three
 node runs per rate: the paper's mechanism without independent_coordinates following its 100 Hz quintic trajectory (the
@@ -273,7 +278,7 @@ def params_without_independent_coordinates(directory):
 
 
 def run_node(rate_hz, seconds, domain, point_counts, repeats, stream_rate=None, node_params=(), params_file=None,
-             kind='quintic'):
+             kind='quintic', node_env=None):
     from diagnostic_msgs.msg import DiagnosticArray
     from trajectory_msgs.msg import MultiDOFJointTrajectory
 
@@ -284,7 +289,8 @@ def run_node(rate_hz, seconds, domain, point_counts, repeats, stream_rate=None, 
         args += ['-p', param]
     params_file = params_file or CONFIG / 'up_spr_spu.yaml'
     manipulator, _ = bench_manipulator(params_file, node_params)
-    with node_process(domain, params_file=params_file, ros_args=args) as node, light_client(domain) as client:
+    with (node_process(domain, params_file=params_file, ros_args=args, env=node_env) as node,
+          light_client(domain) as client):
         recorder = Recorder(client, '/pm_dynamics/efforts')
         diagnostics = client.record(DiagnosticArray, '/diagnostics')
         publisher = client.node.create_publisher(MultiDOFJointTrajectory, '/pm_dynamics/trajectory', 10)
@@ -331,6 +337,8 @@ def main():
     parser.add_argument('--params', type=Path, help='the node\'s parameter file (default config/up_spr_spu.yaml)')
     parser.add_argument('--projection', action='store_true',
                         help='measure the projection of a lower-mobility mechanism\'s input instead (docstring)')
+    parser.add_argument('--fastdds-profile', type=Path, metavar='FILE',
+                        help='run each rate\'s node also with this Fast DDS XML profile (docstring)')
     parser.add_argument('--bare-timer', nargs=3, metavar=('RATE', 'SECONDS', 'EXECUTOR'), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.bare_timer:
@@ -347,37 +355,47 @@ def main():
     print(f'pm_dynamics_node benchmark: {params_file.name}, solver backend {manipulator.backend}, efforts {output}, '
           f'following {following}; {os.cpu_count()} CPUs; {options.seconds:g} s per run'
           + (f'; node parameters {" ".join(options.node_param)}' if options.node_param else ''))
+    profiles = [None, options.fastdds_profile.resolve()] * 2 if options.fastdds_profile else [None]
     for rate in options.rates:
         domain = unique_domain_id()
         bare = {name: run_bare_timer(rate, options.seconds, domain, name) for name in EXECUTORS}
-        ticks, compute, failed, arrivals = run_node(rate, options.seconds, domain, options.points, options.repeats,
-                                                    options.stream_rate, options.node_param, params_file)
-        events = bare['EventsExecutor']
-        print(f'\nrate_hz {rate:g}')
-        print(f'  achieved tick rate   bare timer: {events["rate"]:.1f} Hz (EventsExecutor), '
-              f'{bare["SingleThreadedExecutor"]["rate"]:.1f} Hz (SingleThreadedExecutor); node {ticks["rate"]:.1f} Hz '
-              f'({100 * ticks["rate"] / events["rate"]:.1f} % of the EventsExecutor timer)')
-        print(f'  tick period p50/p99  bare timer (EventsExecutor) {events["period_p50"]:.3f}/'
-              f'{events["period_p99"]:.3f} ms; node {ticks["period_p50"]:.3f}/{ticks["period_p99"]:.3f} ms')
-        print(f'  CPU per tick         bare timer: {events["cpu_per_tick_us"]:.0f} us (EventsExecutor), '
-              f'{bare["SingleThreadedExecutor"]["cpu_per_tick_us"]:.0f} us (SingleThreadedExecutor); '
-              f'node {ticks["cpu_per_tick_us"]:.0f} us (all threads)')
-        p50, p99, worst = compute['compute']
-        print(f'  compute per tick     p50 {p50 * 1e3:6.1f} us  p99 {p99 * 1e3:6.1f} us (worst window '
-              f'{worst * 1e3:.1f}); failed ticks {failed}')
-        for name in PARTS:
-            part50, part99, _ = compute[name]
-            print(f'    {name:18s} p50 {part50 * 1e3:6.1f} us  p99 {part99 * 1e3:6.1f} us  '
-                  f'({100 * part50 / p50:.0f} % of the compute p50)')
-        if arrivals:
-            print('  trajectory intake    take -> first efforts (node) median (max); largest interval between efforts '
-                  'from publishing to 50 ms after its first efforts, max over messages (quiet: in the 0.3 s before)')
-        for points, values in arrivals.items():
-            node_side, gap, quiet = zip(*values)
-            label = 'set-point' if points == 1 else f'{points} points'
-            print(f'    {label:18s} {statistics.median(node_side):7.1f} ms ({max(node_side):7.1f}); '
-                  f'largest interval {max(gap):6.2f} ms (quiet {max(quiet):6.2f} ms)')
+        for profile in profiles:
+            node_env = {'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)} if profile else None
+            run = run_node(rate, options.seconds, domain, options.points, options.repeats, options.stream_rate,
+                           options.node_param, params_file, node_env=node_env)
+            label = '' if not options.fastdds_profile else (
+                f' (node with Fast DDS profile {profile.name})' if profile else ' (node without a Fast DDS profile)')
+            print_node_run(rate, label, bare, *run)
     return 0
+
+
+def print_node_run(rate, label, bare, ticks, compute, failed, arrivals):
+    """The figures of one node run at `rate` beside the bare timers'."""
+    events = bare['EventsExecutor']
+    print(f'\nrate_hz {rate:g}{label}')
+    print(f'  achieved tick rate   bare timer: {events["rate"]:.1f} Hz (EventsExecutor), '
+          f'{bare["SingleThreadedExecutor"]["rate"]:.1f} Hz (SingleThreadedExecutor); node {ticks["rate"]:.1f} Hz '
+          f'({100 * ticks["rate"] / events["rate"]:.1f} % of the EventsExecutor timer)')
+    print(f'  tick period p50/p99  bare timer (EventsExecutor) {events["period_p50"]:.3f}/'
+          f'{events["period_p99"]:.3f} ms; node {ticks["period_p50"]:.3f}/{ticks["period_p99"]:.3f} ms')
+    print(f'  CPU per tick         bare timer: {events["cpu_per_tick_us"]:.0f} us (EventsExecutor), '
+          f'{bare["SingleThreadedExecutor"]["cpu_per_tick_us"]:.0f} us (SingleThreadedExecutor); '
+          f'node {ticks["cpu_per_tick_us"]:.0f} us (all threads)')
+    p50, p99, worst = compute['compute']
+    print(f'  compute per tick     p50 {p50 * 1e3:6.1f} us  p99 {p99 * 1e3:6.1f} us (worst window '
+          f'{worst * 1e3:.1f}); failed ticks {failed}')
+    for name in PARTS:
+        part50, part99, _ = compute[name]
+        print(f'    {name:18s} p50 {part50 * 1e3:6.1f} us  p99 {part99 * 1e3:6.1f} us  '
+              f'({100 * part50 / p50:.0f} % of the compute p50)')
+    if arrivals:
+        print('  trajectory intake    take -> first efforts (node) median (max); largest interval between efforts '
+              'from publishing to 50 ms after its first efforts, max over messages (quiet: in the 0.3 s before)')
+    for points, values in arrivals.items():
+        node_side, gap, quiet = zip(*values)
+        label = 'set-point' if points == 1 else f'{points} points'
+        print(f'    {label:18s} {statistics.median(node_side):7.1f} ms ({max(node_side):7.1f}); '
+              f'largest interval {max(gap):6.2f} ms (quiet {max(quiet):6.2f} ms)')
 
 
 def tick_calls_in_process(kind, projected, ticks=4000, rate_hz=1000.0):
