@@ -92,7 +92,7 @@ def bare_timer(rate_hz, seconds, executor_name):
 def tick_work():
     """The library part of a tick of the shipped paper config, without ROS: (work(k) for the k-th tick, its
     description): the node's SamplePath sampling (projected) and solving the paper's 100 Hz trajectory at k ms, and
-    the efforts message filled."""
+    the efforts message filled (by the kernel, as the tick does it for effort_output force)."""
     from pm_dynamics import Manipulator
     from pm_dynamics.motion import paper_example
     from pm_dynamics.motion.trajectory import Trajectory
@@ -108,8 +108,8 @@ def tick_work():
 
     def work(k):
         path.sample(trajectory, (k % 9000) * 1e-3, True)
-        result = path.solve()
-        message.fill(k, result.lengths.tolist(), result.velocities.tolist(), result.forces.tolist())
+        path.solve_into(message.position, message.velocity, message.effort)    # as the tick: into the message
+        message.serialized(k)
     return work
 
 

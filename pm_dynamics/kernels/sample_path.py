@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import MotionError
 from ..motion.so3 import _SERIES, _SMALL_ANGLE
 from ..motion.trajectory import Trajectory
-from ..solver.layout import FIELDS, WIDTH, MotionBatch
+from ..solver.layout import COLUMNS, WIDTH, MotionBatch
 from ..solver.pipeline import ResultArrays
 from . import extension
 
@@ -31,12 +31,8 @@ def trajectory_sampler():
 
 
 def _row_views(row):
-    """{field: view} of the one-sample row (1, WIDTH), in solver.layout.FIELDS' columns."""
-    views, start = {}, 0
-    for name, width in FIELDS:
-        views[name] = row[0, start:start + width]
-        start += width
-    return views
+    """{field: view} of the one-sample row (1, WIDTH)."""
+    return {name: row[0, columns] for name, columns in COLUMNS.items()}
 
 
 class SampleProjector:
@@ -112,6 +108,7 @@ class SamplePath:
         self.fields = _row_views(self.row)
         self.motion = tuple(self.fields[name] for name in ('position', 'quaternion', 'twist', 'accel'))
         self.batch = MotionBatch(self.row)
+        self.into = None if self.kernel is None else self.kernel.outputs(1)   # solve_into's other outputs
         self.sampler = trajectory_sampler() if self.kernel is not None else None
         self.projector = None if projection_tolerance is None else SampleProjector(manipulator, projection_tolerance)
 
@@ -130,6 +127,35 @@ class SamplePath:
                 array[:] = values
         if projector is not None:
             projector.project_into(*self.motion)
+
+    def solve_into(self, lengths, velocities, forces, wrench=None, model=None):
+        """`solve` of the row's sample without its SolveResult: the lengths (m), length rates (m/s) and rigid-body
+        forces (N) written into these float64 (n,) arrays (views of a message's bytes, say), by the kernel straight
+        (its screens passed: every output finite). Raises MotionError as solve does; ValueError for a mechanism with
+        force_limits, whose policy needs the whole result (use `solve`)."""
+        manipulator = self.manipulator
+        if manipulator.model.bounds.force_limited:
+            raise ValueError('force_limits are configured: solve_into cannot apply them, use solve')
+        model = manipulator.limb_model(model)
+        self.fields['wrench'][:] = 0.0 if wrench is None else wrench
+        if self.kernel is not None:
+            out = self.into
+            out.lengths, out.velocities, out.forces = lengths, velocities, forces
+            if not self.kernel.solve_into(self.batch, model == 'improved', out):
+                return
+        result = self.solve(wrench, model)       # words it, or solves what only the kernel's screens doubted
+        lengths[:], velocities[:], forces[:] = result.lengths, result.velocities, result.forces
+
+    @staticmethod
+    def pose_of(row):
+        """(position (3,), quaternion (4,)) of a row (views)."""
+        return row[0, COLUMNS['position']], row[0, COLUMNS['quaternion']]
+
+    def result_of(self, row, model=None):
+        """The SolveResult of a sample this path took: ``row`` a copy of its `row` then (Manipulator.solve)."""
+        fields = _row_views(row)
+        return self.manipulator.solve(*(fields[name] for name in ('position', 'quaternion', 'twist', 'accel',
+                                                                  'wrench')), model=model)
 
     def motion_copy(self):
         """(position, quaternion, twist, accel) of the row's sample (copies): as sampled, or projected."""

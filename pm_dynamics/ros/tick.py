@@ -14,10 +14,10 @@ force_limit_policy reject (counted apart); under clamp the held forces are publi
 diagnostics).
 """
 
-import math
 import time
-from itertools import chain
 from operator import attrgetter
+
+import numpy as np
 
 from ..errors import ForceLimitError, MotionError, describe_first
 from ..motion.trajectory import Trajectory
@@ -48,7 +48,10 @@ class EffortTick:
         self.stamp_ns = None        # of the last efforts published
         self.failed, self.last_failure, self.published = 0, 'none', 0
         self.refused_at_limits, self.saturated, self.last_saturated = 0, 0, 'none'
-        self.last_result, self.last_pose = None, None
+        self.last_row, self.last_model, self._last_result = None, None, None    # of the last sample published
+        # Without a SolveResult to take the efforts from (force limits, effort_output other than force) the
+        # kernel writes lengths, rates and forces straight into the message (SamplePath.solve_into).
+        self.straight = node.effort_output == 'force' and not node.manipulator.model.bounds.force_limited
         self.extras = ()      # further outputs after the efforts: extra(state, result, now) (joint_trajectory)
         self.first_efforts_delay, self.reported = None, None   # delay of the last accepted trajectory
 
@@ -73,20 +76,26 @@ class EffortTick:
                                 describe_first(err.problems, lambda _: (f't = {t:.6g} s', None)))
         sampled = time.perf_counter()
         wrench = node.wrench if node.wrench is not None and now - node.wrench_ns <= node.wrench_timeout_ns else None
+        message, result = self.joint_state, None
         try:
-            result = path.solve(wrench, node.model)
+            if self.straight and not self.extras:   # lengths, rates, forces: by the kernel into the message
+                path.solve_into(message.position, message.velocity, message.effort, wrench, node.model)
+            else:
+                result = path.solve(wrench, node.model)
+                efforts = self.efforts_of(result)       # actuator_force, motor_torque: computed here, on first access
         except MotionError as err:     # ForceLimitError (policy reject) included: nothing beyond a limit goes out
             self.refused_at_limits += isinstance(err, ForceLimitError)
             return self._failed(began, sampled, describe_first(err.problems, lambda _: (f't = {t:.6g} s', None)))
-        efforts = self.efforts_of(result)       # actuator_force, motor_torque: computed here, on first access
         solved = time.perf_counter()
-        if result.saturated is not None and result.saturated.any():      # policy clamp: published, held
-            self._saturated(result.saturated)
-        lengths, rates, efforts = result.lengths.tolist(), result.velocities.tolist(), efforts.tolist()
-        if not all(map(math.isfinite, chain(lengths, rates, efforts))):   # solve promises it: never NaN
-            return self._failed(began, sampled, 'the solver returned non-finite values', solved)
-        joint_state = self.joint_state.fill(now, lengths, rates, efforts)
-        command = None if self.command is None else self.command.fill(efforts)
+        if result is not None:
+            if result.saturated is not None and result.saturated.any():      # policy clamp: published, held
+                self._saturated(result.saturated)
+            if not (np.isfinite(efforts).all() and np.isfinite(result.lengths).all()
+                    and np.isfinite(result.velocities).all()):                # solve promises it: never NaN
+                return self._failed(began, sampled, 'the solver returned non-finite values', solved)
+            message.position[:], message.velocity[:], message.effort[:] = result.lengths, result.velocities, efforts
+        joint_state = message.serialized(now)
+        command = None if self.command is None else self.command.fill(message.effort)
         filled = time.perf_counter()
         self.efforts_pub.publish(joint_state)
         if command is not None:
@@ -94,14 +103,27 @@ class EffortTick:
         for extra in self.extras:
             extra(state, result, now)
         done = time.perf_counter()
-        self.last_pose = path.motion[0].copy(), path.motion[1].copy()
-        self.last_result, self.stamp_ns = result, now
+        self.last_row, self.last_model, self._last_result = path.row.copy(), node.model, result
+        self.stamp_ns = now
         self.published += 1
         if state is not self.reported:
             self.reported = state
             if state.arrival is not None:
                 self.first_efforts_delay = done - state.arrival
         self.stats.add(began, sampled, solved, filled, done)
+
+    @property
+    def last_pose(self):
+        """(position (3,), quaternion (4,)) of the last sample published, or None."""
+        return None if self.last_row is None else self.path.pose_of(self.last_row)
+
+    @property
+    def last_result(self):
+        """The SolveResult of the last sample published (solved again on first access after a tick that went
+        straight into the message), or None."""
+        if self._last_result is None and self.last_row is not None:
+            self._last_result = self.path.result_of(self.last_row, self.last_model)
+        return self._last_result
 
     def _saturated(self, saturated):
         self.saturated += 1

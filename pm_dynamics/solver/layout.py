@@ -27,12 +27,12 @@ PlatformVector = LimbVector = LimbScalar = LimbConstant = Rotations = NormalVect
 FIELDS = (('position', 3), ('twist', 6), ('accel', 6), ('quaternion', 4), ('wrench', 6))
 WIDTH = sum(width for _, width in FIELDS)
 _STARTS = np.cumsum([0] + [width for _, width in FIELDS])
-_COLUMNS = {name: slice(int(start), int(start) + width) for (name, width), start in zip(FIELDS, _STARTS)}
+COLUMNS = {name: slice(int(start), int(start) + width) for (name, width), start in zip(FIELDS, _STARTS)}   # of a row
 INPUT_ORDER = ('position', 'quaternion', 'twist', 'accel', 'wrench')   # the order of solve's arguments
 _WIDTHS = dict(FIELDS)
 _FIELD_WIDTHS = tuple(width for _, width in FIELDS)
 _NO_WRENCH = (0.0,) * _WIDTHS['wrench']
-_TWIST, _QUATERNION, _WRENCH = _COLUMNS['twist'], _COLUMNS['quaternion'], _COLUMNS['wrench']
+_TWIST, _QUATERNION, _WRENCH = COLUMNS['twist'], COLUMNS['quaternion'], COLUMNS['wrench']
 
 
 class MotionComponents(NamedTuple):
@@ -56,7 +56,7 @@ class MotionBatch:
     __slots__ = ('values',)
     # A sample every stage can compute (unit quaternion, zero motion): stands in for rejected samples.
     NEUTRAL = np.zeros(WIDTH)
-    NEUTRAL[_COLUMNS['quaternion'].stop - 1] = 1.0
+    NEUTRAL[COLUMNS['quaternion'].stop - 1] = 1.0
 
     def __init__(self, values):
         self.values = values
@@ -105,12 +105,12 @@ class MotionBatch:
 
     def field(self, name):
         """(N, width) view of one field."""
-        return self.values[:, _COLUMNS[name]]
+        return self.values[:, COLUMNS[name]]
 
-    position = property(lambda self: self.values[:, _COLUMNS['position']], doc='(N, 3) m')
+    position = property(lambda self: self.values[:, COLUMNS['position']], doc='(N, 3) m')
     quaternion = property(lambda self: self.values[:, _QUATERNION], doc='(N, 4) xyzw')
     twist = property(lambda self: self.values[:, _TWIST], doc='(N, 6) [v, omega]')
-    accel = property(lambda self: self.values[:, _COLUMNS['accel']], doc='(N, 6) [a, epsilon]')
+    accel = property(lambda self: self.values[:, COLUMNS['accel']], doc='(N, 6) [a, epsilon]')
     wrench = property(lambda self: self.values[:, _WRENCH], doc='(N, 6) [F, T] at o\'')
 
     def normalized(self):
@@ -127,7 +127,7 @@ class MotionBatch:
         """A copy with the named fields set to zero (the force breakdown switches causes off this way)."""
         values = self.values.copy()
         for name in names:
-            values[:, _COLUMNS[name]] = 0.0
+            values[:, COLUMNS[name]] = 0.0
         return MotionBatch(values)
 
     def components(self):

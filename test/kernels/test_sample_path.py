@@ -178,3 +178,38 @@ def test_projecting_needs_a_tolerance_and_independent_coordinates():
     del params['independent_coordinates']
     with pytest.raises(ConfigError, match='independent_coordinates'):
         Manipulator.from_parameters(params).sample_path(TOLERANCE)
+
+
+@pytest.mark.parametrize('backend', BACKENDS)
+def test_solve_into_writes_solves_lengths_rates_and_forces_into_the_given_arrays(backend):
+    manipulator = Manipulator.from_yaml(motions.STEWART_CONFIG, backend=backend)
+    reference = Manipulator.from_yaml(motions.STEWART_CONFIG, backend='numpy')
+    m = motions.stewart(np.arange(101) / 50.0)
+    trajectory = Trajectory(m.t, m.position, m.quaternion, m.twist, m.accel)
+    path = manipulator.sample_path()
+    message = bytearray(3 * 8 * 6 + 12)      # three float64 arrays at odd offsets of one buffer, as in a message
+    arrays = [np.frombuffer(message, '<f8', 6, 4 + 52 * k) for k in range(3)]
+    for t in np.arange(0.0, 2.0, 0.0371):
+        path.sample(trajectory, float(t))
+        path.solve_into(*arrays, model='classical')
+        expected = reference.solve(*reference_sample(trajectory, t), model='classical')
+        for got, name in zip(arrays, ('lengths', 'velocities', 'forces')):
+            assert relative_error(got, getattr(expected, name)) < 1e-13, name
+        result = path.result_of(path.row.copy(), 'classical')       # the whole result of that sample, again
+        np.testing.assert_array_equal(result.forces, arrays[2])
+        np.testing.assert_array_equal(np.concatenate(path.pose_of(path.row)), np.concatenate(path.motion[:2]))
+    far = (tuple(m.position[0] + [0.0, 0.0, 0.6]), tuple(m.quaternion[0]), tuple(m.twist[0]), tuple(m.accel[0]))
+    with pytest.raises(MotionError) as expected:
+        manipulator.solve(*far)
+    path.sample(Stream(far), 0.0)
+    with pytest.raises(MotionError) as caught:
+        path.solve_into(*arrays)
+    assert str(caught.value) == str(expected.value)
+
+
+def test_solve_into_refuses_a_mechanism_with_force_limits():
+    params = load_parameter_file(motions.STEWART_CONFIG)
+    params.update({f'limbs.leg{i}.force_limits': [-1000.0, 1000.0] for i in range(1, 7)})
+    path = Manipulator.from_parameters(params).sample_path()
+    with pytest.raises(ValueError, match='force_limits'):
+        path.solve_into(np.zeros(6), np.zeros(6), np.zeros(6))
