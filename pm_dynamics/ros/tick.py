@@ -7,7 +7,9 @@ Per tick, through the kernel's SamplePath (buffers it owns; the results and erro
 Manipulator.project and Manipulator.solve): the trajectory sampled at the tick's time (for a lower-mobility mechanism
 with independent_coordinates then projected onto its motion, lower_mobility: part of the sampling time), solved; the
 results written into messages serialized once (efforts_cdr: their stamp and float64 arrays rewritten in place, the
-bytes handed to rclpy's publish, which then converts nothing), one publish per output; then the further outputs
+bytes handed to rclpy's publish, which then converts nothing; with effort_output force and no force_limits the kernel
+writes them there itself, and the SolveResult of the last sample, for the markers and diagnostics, is made only when
+they ask), one publish per output; then the further outputs
 (`extras`: the rolling JointTrajectory of a stream, when configured). A tick whose sample cannot be solved publishes
 nothing: its consumers keep the last good command. So does a tick whose forces are beyond their force_limits under
 force_limit_policy reject (counted apart); under clamp the held forces are published (counted, a WARN in the
@@ -49,8 +51,8 @@ class EffortTick:
         self.failed, self.last_failure, self.published = 0, 'none', 0
         self.refused_at_limits, self.saturated, self.last_saturated = 0, 0, 'none'
         self.last_row, self.last_model, self._last_result = None, None, None    # of the last sample published
-        # Without a SolveResult to take the efforts from (force limits, effort_output other than force) the
-        # kernel writes lengths, rates and forces straight into the message (SamplePath.solve_into).
+        # Efforts that are the rigid-body forces, with no force_limits to apply and no extras wanting the
+        # SolveResult: the kernel writes lengths, rates and forces straight into the message (SamplePath.solve_into).
         self.straight = node.effort_output == 'force' and not node.manipulator.model.bounds.force_limited
         self.extras = ()      # further outputs after the efforts: extra(state, result, now) (joint_trajectory)
         self.first_efforts_delay, self.reported = None, None   # delay of the last accepted trajectory
