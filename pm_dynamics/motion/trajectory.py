@@ -35,6 +35,7 @@ from .so3 import angular_rates, log_so3, quaternion_product, quaternion_to_matri
     rotation_vector_rate
 from .trajectory_scalar import SampleCursor
 
+SEGMENT_WIDTH = 42      # numbers per segment in Trajectory's table (6 x 6 coefficients, q0, t0, T)
 STEP = 4096     # points per slice of a construction in steps (Trajectory's `pause`)
 
 
@@ -136,12 +137,20 @@ class Trajectory:
         self.accel = checked['accel']
         self.degree = 5 if self.accel is not None else 3 if self.twist is not None else 1
         if count > 1:
-            self._coefficients = np.empty((count - 1, self.degree + 1, 6))
+            # One row per segment (SEGMENT_WIDTH): the coefficients c_0 .. c_5 of each coordinate (zero beyond the
+            # degree), coordinate by coordinate, then q0 (xyzw), t0 and the duration T (s): what the kernel's
+            # sampler reads (Trajectory.sample_into); `_coefficients` (K - 1, degree + 1, 6) is a view of it.
+            self._segments = np.zeros((count - 1, SEGMENT_WIDTH))
             for first in range(0, count - 1, step):
                 if first:
                     pause()
                 last = min(first + step, count - 1)
-                self._coefficients[first:last] = self._segment_coefficients(first, last)
+                rows = self._segments[first:last]
+                rows[:, :36].reshape(-1, 6, 6)[:, :, :self.degree + 1] = np.swapaxes(
+                    self._segment_coefficients(first, last), -1, -2)
+                rows[:, 36:40] = quaternion[first:last]
+                rows[:, 40], rows[:, 41] = times[first:last], np.diff(times[first:last + 1])
+            self._coefficients = np.swapaxes(self._segments[:, :36].reshape(-1, 6, 6), -1, -2)[:, :self.degree + 1]
         self._cursor = SampleCursor(self)
 
     @property

@@ -13,8 +13,6 @@ numpy's sin, cos and small matrix products round differently). The C sampler giv
 
 import math
 
-import numpy as np
-
 from .so3 import _SERIES, _SMALL_ANGLE
 
 # so3's Taylor series of a, b, a'/theta, b'/theta in x = theta^2 (below _SMALL_ANGLE), highest power first.
@@ -73,7 +71,7 @@ class SampleCursor:
     def __init__(self, trajectory):
         self.trajectory = trajectory
         self.times = trajectory.times
-        self.segment, self.t0, self.t1, self.values = -1, math.inf, -math.inf, None
+        self.segment, self.t0, self.t1, self.columns = -1, math.inf, -math.inf, None
         if self.times.size == 1:
             self.fixed = (tuple(trajectory.position[0].tolist()), tuple(trajectory.quaternion[0].tolist()),
                           tuple(trajectory.twist[0].tolist()) if trajectory.twist is not None else _ZERO,
@@ -106,16 +104,17 @@ class SampleCursor:
         return None
 
     def segment_values(self):
-        """The loaded segment as one float array (42,): the six coordinates' coefficients c_0 .. c_5, coordinate by
-        coordinate, then q0 (xyzw), t0 and the duration T (s): what kernels' TrajectorySampler evaluates."""
-        if self.values is None:
-            self.values = np.array([c for column in self.columns for c in column] + list(self.q0)
-                                   + [self.t0, self.duration])
-        return self.values
+        """The loaded segment's row of the trajectory's segment table (42,): the six coordinates' coefficients
+        c_0 .. c_5, coordinate by coordinate, then q0 (xyzw), t0 and the duration T (s): what kernels'
+        TrajectorySampler evaluates."""
+        return self.trajectory._segments[self.segment]
 
     def _moving(self, t):
         if not self.t0 <= t < self.t1:
             self._find(t)
+        if self.columns is None:         # the segment's polynomials as floats, for this Python evaluation only
+            row = self.trajectory._segments[self.segment]
+            self.columns, self.q0 = row[:36].reshape(6, 6).tolist(), tuple(row[36:40].tolist())
         T, T2 = self.duration, self.duration2
         s = min((t - self.t0) / T, 1.0)
         # As trajectory.polynomial_derivatives: d^r y/dt^r = sum_j c_j (j!/(j - r)! s^(j - r) / T^r), the powers
@@ -142,12 +141,7 @@ class SampleCursor:
             k = min(int(times.searchsorted(t, side='right')) - 1, last)
         if k == self.segment:
             return
-        # Per coordinate c_0 .. c_5 (degree 1 and 3 padded with zeros, which leave the sums unchanged).
-        columns = self.trajectory._coefficients[k].T.tolist()
-        self.columns = [column + [0.0] * (6 - len(column)) for column in columns]
-        self.q0 = tuple(self.trajectory.quaternion[k].tolist())
         self.t0, self.t1 = float(times[k]), float(times[k + 1])
         self.duration = self.t1 - self.t0
         self.duration2 = self.duration * self.duration
-        self.segment = k
-        self.values = None
+        self.segment, self.columns = k, None
