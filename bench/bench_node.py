@@ -472,7 +472,7 @@ def print_node_run(rate, label, bare, ticks, compute, failed, arrivals):
 def tick_calls_in_process(kind, projected, ticks=4000, rate_hz=1000.0):
     """The tick's own calls in this process, without ROS (us per tick, median of 5 rounds): the tick's SamplePath
     (kernels.sample_path) sampling the paper's 100 Hz `kind` trajectory along its first 4 s, projecting it when
-    `projected` (as the tick does), then solving."""
+    `projected` (as the tick does), then solving into three arrays (as the tick does into its message)."""
     from pm_dynamics import Manipulator
     from pm_dynamics.motion import paper_example
     from pm_dynamics.motion.trajectory import Trajectory
@@ -483,12 +483,13 @@ def tick_calls_in_process(kind, projected, ticks=4000, rate_hz=1000.0):
     m = paper_example.motion(times)
     trajectory = Trajectory(times, m.position, m.quaternion, m.twist, m.accel if kind == 'quintic' else None)
     path = manipulator.sample_path(DEFAULT_PROJECTION_TOLERANCE if projected else None)
+    outputs = [np.empty(len(manipulator.names)) for _ in range(3)]     # lengths, rates, forces (the tick's message)
     rounds = []
     for _ in range(5):
         began = time.perf_counter()
         for k in range(ticks):
             path.sample(trajectory, k / rate_hz, projected)
-            path.solve()
+            path.solve_into(*outputs)
         rounds.append((time.perf_counter() - began) / ticks * 1e6)
     return statistics.median(rounds)
 
