@@ -34,6 +34,14 @@ def reference_sample(trajectory, t):
     return m.position[0], m.quaternion[0], m.twist[0], m.accel[0]
 
 
+def stewart(backend):
+    """(the 6-UPS on `backend`, on numpy (the reference), a 2 s trajectory of its test motion, a SamplePath)."""
+    manipulator = Manipulator.from_yaml(motions.STEWART_CONFIG, backend=backend)
+    m = motions.stewart(np.arange(101) / 50.0)
+    return (manipulator, Manipulator.from_yaml(motions.STEWART_CONFIG, backend='numpy'),
+            Trajectory(m.t, m.position, m.quaternion, m.twist, m.accel), manipulator.sample_path())
+
+
 @pytest.fixture(scope='module', params=BACKENDS)
 def paper(request):
     return Manipulator.from_yaml(motions.PAPER_CONFIG, backend=request.param)
@@ -59,11 +67,7 @@ def test_ticks_along_a_projected_trajectory_are_project_then_solve(paper, kind):
 
 @pytest.mark.parametrize('backend', BACKENDS)
 def test_ticks_of_a_six_dof_mechanism_are_sample_then_solve(backend):
-    manipulator = Manipulator.from_yaml(motions.STEWART_CONFIG, backend=backend)
-    reference = Manipulator.from_yaml(motions.STEWART_CONFIG, backend='numpy')
-    m = motions.stewart(np.arange(101) / 50.0)
-    trajectory = Trajectory(m.t, m.position, m.quaternion, m.twist, m.accel)
-    path = manipulator.sample_path()
+    manipulator, reference, trajectory, path = stewart(backend)
     wrench = np.array([10.0, -20.0, 5.0, 1.0, 2.0, -3.0])
     for t in np.arange(-0.1, 2.2, 0.0173):
         path.sample(trajectory, float(t))
@@ -76,10 +80,7 @@ def test_ticks_of_a_six_dof_mechanism_are_sample_then_solve(backend):
 
 @pytest.mark.parametrize('backend', BACKENDS)
 def test_a_result_keeps_its_numbers_when_the_path_solves_the_next_sample(backend):
-    manipulator = Manipulator.from_yaml(motions.STEWART_CONFIG, backend=backend)
-    m = motions.stewart(np.arange(101) / 50.0)
-    trajectory = Trajectory(m.t, m.position, m.quaternion, m.twist, m.accel)
-    path = manipulator.sample_path()
+    manipulator, _, trajectory, path = stewart(backend)
     path.sample(trajectory, 0.5)
     first = path.solve()
     kept = first.forces.copy(), first.lengths.copy(), first.condition
@@ -182,11 +183,7 @@ def test_projecting_needs_a_tolerance_and_independent_coordinates():
 
 @pytest.mark.parametrize('backend', BACKENDS)
 def test_solve_into_writes_solves_lengths_rates_and_forces_into_the_given_arrays(backend):
-    manipulator = Manipulator.from_yaml(motions.STEWART_CONFIG, backend=backend)
-    reference = Manipulator.from_yaml(motions.STEWART_CONFIG, backend='numpy')
-    m = motions.stewart(np.arange(101) / 50.0)
-    trajectory = Trajectory(m.t, m.position, m.quaternion, m.twist, m.accel)
-    path = manipulator.sample_path()
+    manipulator, reference, trajectory, path = stewart(backend)
     message = bytearray(3 * 8 * 6 + 12)      # three float64 arrays at odd offsets of one buffer, as in a message
     arrays = [np.frombuffer(message, '<f8', 6, 4 + 52 * k) for k in range(3)]
     for t in np.arange(0.0, 2.0, 0.0371):
@@ -198,7 +195,8 @@ def test_solve_into_writes_solves_lengths_rates_and_forces_into_the_given_arrays
         result = path.result_of(path.row.copy(), 'classical')       # the whole result of that sample, again
         np.testing.assert_array_equal(result.forces, arrays[2])
         np.testing.assert_array_equal(np.concatenate(path.pose_of(path.row)), np.concatenate(path.motion[:2]))
-    far = (tuple(m.position[0] + [0.0, 0.0, 0.6]), tuple(m.quaternion[0]), tuple(m.twist[0]), tuple(m.accel[0]))
+    position, quaternion, twist, accel = reference_sample(trajectory, 0.3)
+    far = (tuple(position + [0.0, 0.0, 0.6]), tuple(quaternion), tuple(twist), tuple(accel))   # beyond the strokes
     with pytest.raises(MotionError) as expected:
         manipulator.solve(*far)
     path.sample(Stream(far), 0.0)

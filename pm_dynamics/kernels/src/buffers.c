@@ -39,3 +39,14 @@ int pm_acquire(PyObject *object, Py_buffer *view, const char *name, char code, i
     }
     return 0;
 }
+
+int pm_add_type(PyObject *module, PyTypeObject *type, const char *name)
+{
+    if (PyType_Ready(type) < 0) return -1;
+    Py_INCREF(type);
+    if (PyModule_AddObject(module, name, (PyObject *)type) < 0) {
+        Py_DECREF(type);
+        return -1;
+    }
+    return 0;
+}

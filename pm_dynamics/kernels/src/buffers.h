@@ -14,4 +14,7 @@
 int pm_acquire(PyObject *object, Py_buffer *view, const char *name, char code, int writable, Py_ssize_t items,
                Py_ssize_t other_items);
 
+/* Readies `type` and adds it to the module as `name`; -1 on error. */
+int pm_add_type(PyObject *module, PyTypeObject *type, const char *name);
+
 #endif

@@ -314,11 +314,6 @@ static PyTypeObject PoseKernelType = {
 
 int pm_add_pose_kernel(PyObject *module)
 {
-    if (PyType_Ready(&PoseKernelType) < 0) return -1;
-    Py_INCREF(&PoseKernelType);
-    if (PyModule_AddObject(module, "PoseKernel", (PyObject *)&PoseKernelType) < 0) {
-        Py_DECREF(&PoseKernelType);
-        return -1;
-    }
+    if (pm_add_type(module, &PoseKernelType, "PoseKernel") < 0) return -1;
     return PyModule_AddIntConstant(module, "POSE_STATE_WIDTH", PM_POSE_STATE_WIDTH);
 }

@@ -173,11 +173,6 @@ static PyTypeObject SamplerType = {
 
 int pm_add_trajectory_sampler(PyObject *module)
 {
-    if (PyType_Ready(&SamplerType) < 0) return -1;
-    Py_INCREF(&SamplerType);
-    if (PyModule_AddObject(module, "TrajectorySampler", (PyObject *)&SamplerType) < 0) {
-        Py_DECREF(&SamplerType);
-        return -1;
-    }
+    if (pm_add_type(module, &SamplerType, "TrajectorySampler") < 0) return -1;
     return PyModule_AddIntConstant(module, "SEGMENT_WIDTH", SEGMENT_WIDTH);
 }
