@@ -140,17 +140,16 @@ class Trajectory:
             # One row per segment (SEGMENT_WIDTH): the coefficients c_0 .. c_5 of each coordinate (zero beyond the
             # degree), coordinate by coordinate, then q0 (xyzw), t0 and the duration T (s): what the kernel's
             # sampler reads (Trajectory.sample_into); `_coefficients` (K - 1, degree + 1, 6) is a view of it.
-            self._segments = np.zeros((count - 1, SEGMENT_WIDTH))
+            table = np.zeros((count - 1, 7, 6))     # rows 0-5: coordinates' c_0 .. c_5; row 6: q0, t0, T
             for first in range(0, count - 1, step):
                 if first:
                     pause()
                 last = min(first + step, count - 1)
-                rows = self._segments[first:last]
-                rows[:, :36].reshape(-1, 6, 6)[:, :, :self.degree + 1] = np.swapaxes(
-                    self._segment_coefficients(first, last), -1, -2)
-                rows[:, 36:40] = quaternion[first:last]
-                rows[:, 40], rows[:, 41] = times[first:last], np.diff(times[first:last + 1])
-            self._coefficients = np.swapaxes(self._segments[:, :36].reshape(-1, 6, 6), -1, -2)[:, :self.degree + 1]
+                table[first:last, :6, :self.degree + 1] = np.swapaxes(self._segment_coefficients(first, last), -1, -2)
+                table[first:last, 6, :4] = quaternion[first:last]
+                table[first:last, 6, 4], table[first:last, 6, 5] = times[first:last], np.diff(times[first:last + 1])
+            self._segments = table.reshape(count - 1, SEGMENT_WIDTH)            # views, never copies
+            self._coefficients = np.swapaxes(table[:, :6, :self.degree + 1], -1, -2)
         self._cursor = SampleCursor(self)
 
     @property
