@@ -33,6 +33,7 @@
   <!-- what only the tests import or run -->
   <test_depend>python3-colcon-common-extensions</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

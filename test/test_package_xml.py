@@ -15,7 +15,7 @@ ROSDEP_KEYS = {
     'pytest': 'python3-pytest',
     **{name: name for name in ('rclpy', 'ament_index_python', 'launch', 'launch_ros', 'builtin_interfaces',
                                'rcl_interfaces', 'lifecycle_msgs', 'diagnostic_msgs', 'geometry_msgs', 'sensor_msgs',
-                               'std_msgs', 'trajectory_msgs', 'visualization_msgs')},
+                               'std_msgs', 'trajectory_msgs', 'visualization_msgs', 'rosgraph_msgs')},
 }
 # The package itself, and the tests' own helper modules (test/*.py, found next to their importers).
 OWN = {'pm_dynamics'} | {path.stem for path in (ROOT / 'test').rglob('*.py')}

@@ -40,7 +40,9 @@ class EffortTick:
 
     def __init__(self, node, efforts_pub, command_pub, stats):
         self.node, self.efforts_pub, self.command_pub, self.stats = node, efforts_pub, command_pub, stats
-        self.clock, self.logger = node.get_clock(), node.get_logger()
+        # The node's clock (ROS time: simulated with use_sim_time) read through its rcl handle: 0.7 us where
+        # Clock.now(), which wraps the reading in a Python Time, takes 3.3 us.
+        self.clock_now, self.logger = node.get_clock().handle.get_now, node.get_logger()
         self.path = node.manipulator.sample_path()    # lower_mobility.set_up: one that projects
         self.projects = False                         # whether trajectory samples are projected
         self.efforts_of = efforts_of(node.effort_output)
@@ -63,7 +65,7 @@ class EffortTick:
         if state is None:
             return
         began = time.perf_counter()
-        now = self.clock.now().nanoseconds
+        now = self.clock_now().nanoseconds
         if state.at_rest is not None and now - state.received_ns > node.setpoint_timeout_ns:
             # A streaming set-point that is not refreshed: hold its pose at rest (unless a new one just came).
             at_rest, state = state.at_rest, node.replace_current(state, state.at_rest)

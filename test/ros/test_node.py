@@ -606,3 +606,40 @@ def test_the_console_scripts_are_found_where_an_installed_package_has_them():
             assert path == prefix / 'lib' / 'pm_dynamics' / name
         else:
             assert path == Path(shutil.which(name))
+
+
+def test_with_use_sim_time_the_ticks_follow_the_simulated_clock_and_stamp_with_it():
+    """The ticks read the node's clock (ROS time): with use_sim_time, /clock's time paces them and stamps their
+    efforts, and a trajectory stamped 0 starts at its receipt in that time."""
+    from rosgraph_msgs.msg import Clock
+    domain = unique_domain_id()
+    start_s = 1000.0          # far from the wall clock
+    args = ['-p', 'use_sim_time:=true', '-p', 'rate_hz:=100.0', '-p', 'diagnostics_period:=0.2']
+    with node_process(domain, ros_args=args) as node, Client(domain) as client:
+        session = Session(domain, node, client)
+        clock_pub = client.node.create_publisher(Clock, '/clock', 10)
+        sim_ns = [int(start_s * 1e9)]
+
+        def advance(seconds):       # 1 ms of simulated time per ~1 ms of this loop
+            for _ in range(int(seconds * 1000)):
+                sim_ns[0] += 1_000_000
+                msg = Clock()
+                msg.clock.sec, msg.clock.nanosec = divmod(sim_ns[0], 1_000_000_000)
+                clock_pub.publish(msg)
+                client.executor.spin_once(timeout_sec=0.001)
+        client.spin_until(lambda: clock_pub.get_subscription_count() > 0 and
+                          session.trajectory_pub.get_subscription_count() > 0, 15.0, 'the node')
+        advance(0.5)
+        m = paper_example.motion(np.array([1.3]))
+        for _ in range(3):       # the first message on a new topic may be lost while discovery completes
+            session.send(trajectory_message([0.0], m.position, m.quaternion))      # a pose: held at rest
+            advance(1.0)
+            if len(session.efforts) >= 20:
+                break
+        assert len(session.efforts) >= 20, node.output()
+        stamps, _, _, efforts = efforts_array(session.efforts)
+        assert np.all((stamps > start_s * 1e9) & (stamps <= sim_ns[0])), (stamps[:3], sim_ns[0])
+        assert np.median(np.diff(stamps)) == 10_000_000        # 100 Hz of the simulated clock
+        expected = paper_manipulator().solve(m.position[0], m.quaternion[0], np.zeros(6), np.zeros(6)).forces
+        np.testing.assert_allclose(efforts, np.tile(expected, (len(stamps), 1)), rtol=0, atol=1e-9)
+        assert node.stop() == 0, node.output()
