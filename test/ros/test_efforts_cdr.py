@@ -87,3 +87,20 @@ def test_command_bytes_are_rclpys(count, label):
         back = deserialize_message(ours, Float64MultiArray)
         assert list(back.data) == values and back.layout.data_offset == 0
         assert [(d.label, d.size, d.stride) for d in back.layout.dim] == [(label, count, count)]
+
+
+@pytest.mark.parametrize('joints', ['3 joints', 'odd lengths', 'utf-8'])
+def test_values_written_into_the_arrays_views_are_what_serialized_sends(joints):
+    """The tick's straight path: the kernel writes into `position`, `velocity`, `effort` (views of the message's
+    bytes), then `serialized` stamps the message; the bytes read back as those values."""
+    names = NAMES[joints]
+    serialized = SerializedJointState(names, 'base')
+    for stamp_ns in STAMPS[:4]:
+        values = [rng.normal(size=len(names)) for _ in range(3)]
+        for view, value in zip((serialized.position, serialized.velocity, serialized.effort), values):
+            view[:] = value                      # as a C function writes into a buffer
+        back = deserialize_message(serialized.serialized(stamp_ns), JointState)
+        assert time_ns(back.header.stamp) == stamp_ns and back.name == names
+        assert [list(back.position), list(back.velocity), list(back.effort)] == [v.tolist() for v in values]
+    with pytest.raises(BufferError):
+        serialized.data.extend(b'\0')            # the views hold the message's layout in place
