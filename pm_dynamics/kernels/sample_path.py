@@ -108,6 +108,7 @@ class SamplePath:
         self.fields = _row_views(self.row)
         self.motion = tuple(self.fields[name] for name in ('position', 'quaternion', 'twist', 'accel'))
         self.batch = MotionBatch(self.row)
+        self.loaded = False        # whether the row's wrench is not zero
         self.into = None if self.kernel is None else self.kernel.outputs(1)   # solve_into's other outputs
         self.sampler = trajectory_sampler() if self.kernel is not None else None
         self.projector = None if projection_tolerance is None else SampleProjector(manipulator, projection_tolerance)
@@ -137,7 +138,7 @@ class SamplePath:
         if manipulator.model.bounds.force_limited:
             raise ValueError('force_limits are configured: solve_into cannot apply them, use solve')
         model = manipulator.limb_model(model)
-        self.fields['wrench'][:] = 0.0 if wrench is None else wrench
+        self._load(wrench)
         if self.kernel is not None:
             out = self.into
             out.lengths, out.velocities, out.forces = lengths, velocities, forces
@@ -145,6 +146,15 @@ class SamplePath:
                 return
         result = self.solve(wrench, model)       # words it, or solves what only the kernel's screens doubted
         lengths[:], velocities[:], forces[:] = result.lengths, result.velocities, result.forces
+
+    def _load(self, wrench):
+        """The row's wrench: ``wrench`` (6,), or zero for None (not rewritten while it stays zero: most ticks)."""
+        if wrench is not None:
+            self.fields['wrench'][:] = wrench
+            self.loaded = True
+        elif self.loaded:
+            self.fields['wrench'][:] = 0.0
+            self.loaded = False
 
     @staticmethod
     def pose_of(row):
@@ -164,7 +174,7 @@ class SamplePath:
     def solve(self, wrench=None, model=None):
         """Manipulator.solve of the row's sample, loaded by ``wrench`` (6,) or None (zero); ``model`` as for solve.
         Returns the SolveResult of one sample; raises MotionError (ForceLimitError included) as solve does."""
-        self.fields['wrench'][:] = 0.0 if wrench is None else wrench
+        self._load(wrench)
         model = self.manipulator.limb_model(model)
         manipulator = self.manipulator
         if self.kernel is not None:

@@ -211,3 +211,20 @@ def test_solve_into_refuses_a_mechanism_with_force_limits():
     path = Manipulator.from_parameters(params).sample_path()
     with pytest.raises(ValueError, match='force_limits'):
         path.solve_into(np.zeros(6), np.zeros(6), np.zeros(6))
+
+
+@pytest.mark.parametrize('backend', BACKENDS)
+def test_a_wrench_loads_only_the_samples_it_is_given_for(backend):
+    manipulator, reference, trajectory, path = stewart(backend)
+    wrench = np.array([0.0, 0.0, -500.0, 3.0, 0.0, 0.0])
+    outputs = [np.empty(6) for _ in range(3)]
+    for k, t in enumerate((0.2, 0.3, 0.4, 0.5, 0.6)):      # none, loaded, loaded, none, none; both calls
+        loaded = wrench if k in (1, 2) else None
+        path.sample(trajectory, t)
+        if k % 2:
+            path.solve_into(*outputs, wrench=loaded)
+            forces = outputs[2]
+        else:
+            forces = path.solve(loaded).forces
+        expected = reference.solve(*reference_sample(trajectory, t), loaded).forces
+        assert relative_error(forces, expected) < 1e-13, k
