@@ -129,6 +129,21 @@ class SamplePath:
         if projector is not None:
             projector.project_into(*self.motion)
 
+    def solve(self, wrench=None, model=None):
+        """Manipulator.solve of the row's sample, loaded by ``wrench`` (6,) or None (zero); ``model`` as for solve.
+        Returns the SolveResult of one sample; raises MotionError (ForceLimitError included) as solve does."""
+        self._load(wrench)
+        model = self.manipulator.limb_model(model)
+        manipulator = self.manipulator
+        if self.kernel is not None:
+            out = self.kernel.outputs(1)
+            if not self.kernel.solve_into(self.batch, model == 'improved', out):
+                arrays = ResultArrays(out.lengths, out.velocities, out.accelerations, out.forces, out.limb_omega,
+                                      out.limb_epsilon)
+                return manipulator.solve_result(MotionBatch(self.row.copy()), model, True, arrays)
+        position, quaternion, twist, accel = self.motion_copy()
+        return manipulator.solve(position, quaternion, twist, accel, self.fields['wrench'].copy(), model)
+
     def solve_into(self, lengths, velocities, forces, wrench=None, model=None):
         """`solve` of the row's sample without its SolveResult: the lengths (m), length rates (m/s) and rigid-body
         forces (N) written into these float64 (n,) arrays (views of a message's bytes, say), by the kernel straight
@@ -170,18 +185,3 @@ class SamplePath:
     def motion_copy(self):
         """(position, quaternion, twist, accel) of the row's sample (copies): as sampled, or projected."""
         return tuple(array.copy() for array in self.motion)
-
-    def solve(self, wrench=None, model=None):
-        """Manipulator.solve of the row's sample, loaded by ``wrench`` (6,) or None (zero); ``model`` as for solve.
-        Returns the SolveResult of one sample; raises MotionError (ForceLimitError included) as solve does."""
-        self._load(wrench)
-        model = self.manipulator.limb_model(model)
-        manipulator = self.manipulator
-        if self.kernel is not None:
-            out = self.kernel.outputs(1)
-            if not self.kernel.solve_into(self.batch, model == 'improved', out):
-                arrays = ResultArrays(out.lengths, out.velocities, out.accelerations, out.forces, out.limb_omega,
-                                      out.limb_epsilon)
-                return manipulator.solve_result(MotionBatch(self.row.copy()), model, True, arrays)
-        position, quaternion, twist, accel = self.motion_copy()
-        return manipulator.solve(position, quaternion, twist, accel, self.fields['wrench'].copy(), model)
