@@ -187,7 +187,8 @@ def test_a_pose_stream_is_followed_on_the_mechanisms_motion(lower):
     live = found[first:]
     assert np.mean(live >= 0) >= 0.9 and len(set(live.tolist())) >= len(stamps) // 2 and live[-1] == len(stamps) - 1
     np.testing.assert_allclose(velocities[first:][live >= 0], expected.velocities[live[live >= 0]], rtol=0, atol=1e-10)
-    assert count(lower, 'stream samples') >= 30
+    # (Diagnostics come every 0.2 s: the last one may not count the last samples yet.)
+    client.spin_until(lambda: count(lower, 'stream samples') >= 30, 2.0, '30 stream samples counted')
 
 
 def test_a_pose_beyond_projection_tolerance_is_refused_with_its_distance(lower):
