@@ -9,11 +9,10 @@ with independent_coordinates then projected onto its motion, lower_mobility: par
 results written into messages serialized once (efforts_cdr: their stamp and float64 arrays rewritten in place, the
 bytes handed to rclpy's publish, which then converts nothing; with effort_output force and no force_limits the kernel
 writes them there itself, and the SolveResult of the last sample, for the markers and diagnostics, is made only when
-they ask), one publish per output; then the further outputs
-(`extras`: the rolling JointTrajectory of a stream, when configured). A tick whose sample cannot be solved publishes
-nothing: its consumers keep the last good command. So does a tick whose forces are beyond their force_limits under
-force_limit_policy reject (counted apart); under clamp the held forces are published (counted, a WARN in the
-diagnostics).
+they ask), one publish per output; then the further outputs (`extras`: the rolling JointTrajectory of a stream, when
+configured). A tick whose sample cannot be solved publishes nothing: its consumers keep the last good command. So
+does a tick whose forces are beyond their force_limits under force_limit_policy reject (counted apart); under clamp
+the held forces are published (counted, a WARN in the diagnostics).
 """
 
 import time
