@@ -188,7 +188,8 @@ PyMODINIT_FUNC PyInit__kernel(void)
 {
     PyObject *module = PyModule_Create(&module_definition);
     if (module == NULL) return NULL;
-    if (pm_add_type(module, &KernelType, "Kernel") < 0 || pm_add_status_flags(module) < 0 || pm_add_motion_fields(module) < 0 || pm_add_pose_state_fields(module) < 0
+    if (pm_add_type(module, &KernelType, "Kernel") < 0 || pm_add_status_flags(module) < 0
+        || pm_add_motion_fields(module) < 0 || pm_add_pose_state_fields(module) < 0
         || PyModule_AddStringConstant(module, "SOURCES_DIGEST", PM_SOURCES_DIGEST) < 0
         || pm_add_pose_kernel(module) < 0 || pm_add_trajectory_sampler(module) < 0
         || PyModule_AddIntConstant(module, "MAX_LIMBS", PM_MAX_LIMBS) < 0
