@@ -43,7 +43,9 @@ class CompiledKernel:
             raise RuntimeError(f'the compiled kernel is not available ({extension.problem})')
         self.model = model
         self.pack = pack_model(model, extension.module.layout())
-        self._solve = extension.module.Kernel(self.pack.reals, self.pack.ints).solve
+        # The kernel's own call on arrays: solve_arrays(motion (N, 25), improved, lengths, velocities,
+        # accelerations, forces, limb_omega, limb_epsilon, status) -> how many samples have a status (src/module.c).
+        self.solve_arrays = extension.module.Kernel(self.pack.reals, self.pack.ints).solve
         self.limb_count = len(model.mechanism.limbs)
 
     def outputs(self, samples):
@@ -70,5 +72,5 @@ class CompiledKernel:
         """Solve the N samples of a solver.layout.MotionBatch into ``out`` (KernelOutputs of N samples); returns how
         many were not solved. ``improved``: the improved limb model, else the classical one. The quaternion is
         normalized as the numpy pipeline does it."""
-        return self._solve(batch.values, improved, out.lengths, out.velocities, out.accelerations, out.forces,
+        return self.solve_arrays(batch.values, improved, out.lengths, out.velocities, out.accelerations, out.forces,
                            out.limb_omega, out.limb_epsilon, out.status)

@@ -41,11 +41,13 @@ class SampleProjector:
     project so is tried once more from home_pose (the input may have jumped: a new trajectory, a stream after a
     pause) before it is refused with Manipulator.project's MotionError from home_pose.
 
-    Write the sample into ``given`` (position (3,), quaternion (4,), twist (6,), accel (6,)), then `project_into`."""
+    Write the sample into ``given`` (position (3,), quaternion (4,), twist (6,), accel (6,)), then `project`: the
+    projected motion is written into ``projected`` (the same four; ``outputs``, or arrays of its own)."""
 
-    def __init__(self, manipulator, tolerance):
+    def __init__(self, manipulator, tolerance, outputs=None):
         self.manipulator, self.tolerance = manipulator, float(tolerance)
         self.given = (np.zeros(3), np.zeros(4), np.zeros(6), np.zeros(6))
+        self.projected = outputs or (np.zeros(3), np.zeros(4), np.zeros(6), np.zeros(6))
         self.solver = manipulator.pose_solver
         if self.solver.names is None:       # no independent_coordinates: project's ConfigError says so
             manipulator.project(*self.given, self.tolerance)
@@ -54,38 +56,39 @@ class SampleProjector:
         if self.kernel is not None:
             self.home = self._state(None)
             self.state = self.home.copy()          # where the next sample continues from (the kernel updates it)
-            self.coordinates, self.rates, self.accelerations = np.empty(6), np.empty(6), np.empty(6)
-            self.distance, self.status = np.empty(2), np.empty(1, np.int32)
+            self.distance = np.empty(2)
+            # The kernel's call from the state, bound once (a tick pays for every lookup, on cold caches).
+            self.rest = (*self.projected, np.empty(6), np.empty(6), np.empty(6), self.distance,
+                         np.empty(1, np.int32))
+            self.from_state = (*self.given, self.state) + self.rest
 
     def _state(self, guess):
         start = self.solver.start(guess, 'complete')
         return self.kernel.state(start.coordinates, start.rotation, start.known, start.sensitivity)
 
-    def project_into(self, position, quaternion, twist, accel):
-        """Project ``given`` into these arrays (the projected motion); raises MotionError."""
-        outputs = (position, quaternion, twist, accel)
+    def project(self):
+        """Project ``given`` into ``projected``; raises MotionError."""
         if self.kernel is None:
             solution = self._projected()
-        elif self._from(self.state, outputs):
+        elif self._within(self.kernel.project_into(*self.from_state)):
             return
         else:
             home = self.home.copy()
-            if self._from(home, outputs):
+            if self._within(self.kernel.project_into(*self.given, home, *self.rest)):
                 self.state[:] = home
                 return
             # Not from home_pose either: the library words it (or projects it, where only the kernel's screens
             # doubted); the state stays the last good sample's.
             solution = self.manipulator.project(*self.given, self.tolerance, None)
             self.state[:] = self._state(solution)
-        for array, values in zip(outputs, (solution.position, solution.quaternion, solution.twist, solution.accel)):
+        for array, values in zip(self.projected, (solution.position, solution.quaternion, solution.twist,
+                                                  solution.accel)):
             array[:] = values
 
-    def _from(self, state, outputs):
-        """Whether the kernel projected ``given`` from ``state`` (updated) within the tolerance, into ``outputs``."""
+    def _within(self, flagged):
+        """Whether the kernel's projection (``flagged`` samples: 0 or 1) is within the tolerance."""
         distance, tolerance = self.distance, self.tolerance
-        return (not self.kernel.project_into(*self.given, state, *outputs, self.coordinates, self.rates,
-                                             self.accelerations, distance, self.status)
-                and distance[0] <= tolerance and distance[1] <= tolerance)
+        return not flagged and distance[0] <= tolerance and distance[1] <= tolerance
 
     def _projected(self):
         try:
@@ -109,9 +112,18 @@ class SamplePath:
         self.motion = tuple(self.fields[name] for name in ('position', 'quaternion', 'twist', 'accel'))
         self.batch = MotionBatch(self.row)
         self.loaded = False        # whether the row's wrench is not zero
-        self.into = None if self.kernel is None else self.kernel.outputs(1)   # solve_into's other outputs
+        # solve_into's call, bound once (a tick pays for every attribute it looks up, on cold caches):
+        # the kernel's own call, its other outputs, whether the improved model is meant by each model name.
+        self.solve_arrays = None if self.kernel is None else self.kernel.solve_arrays
+        into = None if self.kernel is None else self.kernel.outputs(1)
+        self.other_outputs = None if into is None else (into.accelerations, into.limb_omega, into.limb_epsilon,
+                                                        into.status)
+        configured = manipulator.limb_model(None)
+        self.improved = {None: configured == 'improved', 'improved': True, 'classical': False}
+        self.force_limited = manipulator.model.bounds.force_limited
         self.sampler = trajectory_sampler() if self.kernel is not None else None
-        self.projector = None if projection_tolerance is None else SampleProjector(manipulator, projection_tolerance)
+        self.projector = (None if projection_tolerance is None
+                          else SampleProjector(manipulator, projection_tolerance, self.motion))
 
     def sample(self, source, t, project=False):
         """Write `source`'s sample at time t (s) into the row: a Trajectory's (Trajectory.sample_into), or what
@@ -127,7 +139,7 @@ class SamplePath:
             for array, values in zip(into, source.sample_at(t)):
                 array[:] = values
         if projector is not None:
-            projector.project_into(*self.motion)
+            projector.project()
 
     def solve(self, wrench=None, model=None):
         """Manipulator.solve of the row's sample, loaded by ``wrench`` (6,) or None (zero); ``model`` as for solve.
@@ -149,15 +161,16 @@ class SamplePath:
         forces (N) written into these float64 (n,) arrays (views of a message's bytes, say), by the kernel straight
         (its screens passed: every output finite). Raises MotionError as solve does; ValueError for a mechanism with
         force_limits, whose policy needs the whole result (use `solve`)."""
-        manipulator = self.manipulator
-        if manipulator.model.bounds.force_limited:
+        if self.force_limited:
             raise ValueError('force_limits are configured: solve_into cannot apply them, use solve')
-        model = manipulator.limb_model(model)
+        improved = self.improved.get(model)
+        if improved is None:
+            self.manipulator.limb_model(model)          # its ValueError
         self._load(wrench)
-        if self.kernel is not None:
-            out = self.into
-            out.lengths, out.velocities, out.forces = lengths, velocities, forces
-            if not self.kernel.solve_into(self.batch, model == 'improved', out):
+        if self.solve_arrays is not None:
+            accelerations, limb_omega, limb_epsilon, status = self.other_outputs
+            if not self.solve_arrays(self.row, improved, lengths, velocities, accelerations, forces, limb_omega,
+                                     limb_epsilon, status):
                 return
         result = self.solve(wrench, model)       # words it, or solves what only the kernel's screens doubted
         lengths[:], velocities[:], forces[:] = result.lengths, result.velocities, result.forces

@@ -51,12 +51,11 @@ class StreamProjection:
         """(position (3,), quaternion (4,), twist (6,), accel (6,)) of the projected motion of one sample, arrays."""
         for array, values in zip(self.projector.given, (position, quaternion, twist, accel)):
             array[:] = values
-        projected = (np.empty(3), np.empty(4), np.empty(6), np.empty(6))
         try:
-            self.projector.project_into(*projected)
+            self.projector.project()
         except MotionError as err:
             raise ValueError(reason(err)) from None
-        return projected
+        return tuple(array.copy() for array in self.projector.projected)
 
 
 def set_up(node, tolerance):
