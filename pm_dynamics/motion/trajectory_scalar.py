@@ -71,7 +71,7 @@ class SampleCursor:
     def __init__(self, trajectory):
         self.trajectory = trajectory
         self.times = trajectory.times
-        self.segment, self.t0, self.t1, self.columns = -1, math.inf, -math.inf, None
+        self.segment, self.t0, self.t1, self.columns, self.values = -1, math.inf, -math.inf, None, None
         if self.times.size == 1:
             self.fixed = (tuple(trajectory.position[0].tolist()), tuple(trajectory.quaternion[0].tolist()),
                           tuple(trajectory.twist[0].tolist()) if trajectory.twist is not None else _ZERO,
@@ -106,8 +106,8 @@ class SampleCursor:
     def segment_values(self):
         """The loaded segment's row of the trajectory's segment table (42,): the six coordinates' coefficients
         c_0 .. c_5, coordinate by coordinate, then q0 (xyzw), t0 and the duration T (s): what kernels'
-        TrajectorySampler evaluates."""
-        return self.trajectory._segments[self.segment]
+        TrajectorySampler evaluates (also `values`, set with the segment)."""
+        return self.values
 
     def _moving(self, t):
         if not self.t0 <= t < self.t1:
@@ -144,4 +144,4 @@ class SampleCursor:
         self.t0, self.t1 = float(times[k]), float(times[k + 1])
         self.duration = self.t1 - self.t0
         self.duration2 = self.duration * self.duration
-        self.segment, self.columns = k, None
+        self.segment, self.columns, self.values = k, None, self.trajectory._segments[k]
