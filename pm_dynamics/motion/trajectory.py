@@ -217,11 +217,9 @@ class Trajectory:
         ``sampler`` (a kernels TrajectorySampler) the segment's polynomials are evaluated in C, the same formulas in
         the same order (src/trajectory_sample.c). Calls from one thread at a time."""
         cursor = self._cursor
-        if sampler is not None and cursor.t0 <= t < cursor.t1:      # in the segment of the last call: most ticks
-            sampler.sample(cursor.values, t, position, quaternion, twist, accel)
-            return
-        fixed = cursor.fixed_sample(t)
+        # In the segment of the last call (most ticks) t is on it; else the cursor finds it, or the pose at rest.
+        fixed = None if cursor.t0 <= t < cursor.t1 else cursor.fixed_sample(t)
         if fixed is None and sampler is not None:
-            sampler.sample(cursor.segment_values(), t, position, quaternion, twist, accel)
-            return
-        position[:], quaternion[:], twist[:], accel[:] = cursor.sample_at(t) if fixed is None else fixed
+            sampler.sample(cursor.values, t, position, quaternion, twist, accel)
+        else:
+            position[:], quaternion[:], twist[:], accel[:] = cursor.sample_at(t) if fixed is None else fixed

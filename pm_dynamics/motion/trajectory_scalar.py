@@ -89,7 +89,9 @@ class SampleCursor:
 
     def fixed_sample(self, t):
         """The sample at t if it is a pose at rest (before the first point, after the last) or the one point's, as
-        sample_at gives it; else None, with t's segment loaded (`segment_values`)."""
+        sample_at gives it; else None, with t's segment loaded: `values`, its row of the trajectory's segment table
+        (42,: the six coordinates' coefficients c_0 .. c_5, coordinate by coordinate, q0 xyzw, t0, T), what kernels'
+        TrajectorySampler evaluates."""
         if self.fixed is not None:
             return self.fixed
         if not t >= self.start:
@@ -102,12 +104,6 @@ class SampleCursor:
         if not self.t0 <= t < self.t1:
             self._find(t)
         return None
-
-    def segment_values(self):
-        """The loaded segment's row of the trajectory's segment table (42,): the six coordinates' coefficients
-        c_0 .. c_5, coordinate by coordinate, then q0 (xyzw), t0 and the duration T (s): what kernels'
-        TrajectorySampler evaluates (also `values`, set with the segment)."""
-        return self.values
 
     def _moving(self, t):
         if not self.t0 <= t < self.t1:
