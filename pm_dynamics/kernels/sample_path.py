@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import MotionError
 from ..motion.so3 import _SERIES, _SMALL_ANGLE
 from ..motion.trajectory import Trajectory
-from ..solver.layout import COLUMNS, WIDTH, MotionBatch
+from ..solver.layout import COLUMNS, INPUT_ORDER, WIDTH, MotionBatch
 from ..solver.pipeline import ResultArrays
 from . import extension
 
@@ -146,15 +146,13 @@ class SamplePath:
         Returns the SolveResult of one sample; raises MotionError (ForceLimitError included) as solve does."""
         self._load(wrench)
         model = self.manipulator.limb_model(model)
-        manipulator = self.manipulator
         if self.kernel is not None:
             out = self.kernel.outputs(1)
             if not self.kernel.solve_into(self.batch, model == 'improved', out):
                 arrays = ResultArrays(out.lengths, out.velocities, out.accelerations, out.forces, out.limb_omega,
                                       out.limb_epsilon)
-                return manipulator.solve_result(MotionBatch(self.row.copy()), model, True, arrays)
-        position, quaternion, twist, accel = self.motion_copy()
-        return manipulator.solve(position, quaternion, twist, accel, self.fields['wrench'].copy(), model)
+                return self.manipulator.solve_result(MotionBatch(self.row.copy()), model, True, arrays)
+        return self.result_of(self.row.copy(), model)      # the kernel flagged it (solve words it), or no kernel
 
     def solve_into(self, lengths, velocities, forces, wrench=None, model=None):
         """`solve` of the row's sample without its SolveResult: the lengths (m), length rates (m/s) and rigid-body
@@ -172,7 +170,7 @@ class SamplePath:
             if not self.solve_arrays(self.row, improved, lengths, velocities, accelerations, forces, limb_omega,
                                      limb_epsilon, status):
                 return
-        result = self.solve(wrench, model)       # words it, or solves what only the kernel's screens doubted
+        result = self.result_of(self.row.copy(), model)     # solve words it, or solves what only the kernel doubted
         lengths[:], velocities[:], forces[:] = result.lengths, result.velocities, result.forces
 
     def _load(self, wrench):
@@ -190,11 +188,7 @@ class SamplePath:
         return row[0, COLUMNS['position']], row[0, COLUMNS['quaternion']]
 
     def result_of(self, row, model=None):
-        """The SolveResult of a sample this path took: ``row`` a copy of its `row` then (Manipulator.solve)."""
+        """The SolveResult of a sample this path took: ``row`` a copy of its `row` then (Manipulator.solve, which
+        words a MotionError as always)."""
         fields = _row_views(row)
-        return self.manipulator.solve(*(fields[name] for name in ('position', 'quaternion', 'twist', 'accel',
-                                                                  'wrench')), model=model)
-
-    def motion_copy(self):
-        """(position, quaternion, twist, accel) of the row's sample (copies): as sampled, or projected."""
-        return tuple(array.copy() for array in self.motion)
+        return self.manipulator.solve(*(fields[name] for name in INPUT_ORDER), model=model)

@@ -59,7 +59,7 @@ def test_ticks_along_a_projected_trajectory_are_project_then_solve(paper, kind):
         expected = reference.solve(last.position, last.quaternion, last.twist, last.accel,
                                    model='classical' if t > 1.0 else 'improved')
         for name in ('position', 'quaternion', 'twist', 'accel'):
-            np.testing.assert_allclose(path.motion_copy()[('position', 'quaternion', 'twist', 'accel').index(name)],
+            np.testing.assert_allclose(path.motion[('position', 'quaternion', 'twist', 'accel').index(name)],
                                        getattr(last, name), rtol=0, atol=1e-9, err_msg=name)
         for name in ('lengths', 'velocities', 'accelerations', 'forces', 'limb_omega', 'limb_epsilon'):
             assert relative_error(getattr(result, name), getattr(expected, name)) < 1e-8, name
@@ -157,7 +157,7 @@ def test_a_projection_beyond_the_tolerance_is_refused_with_projects_words_and_th
     path.sample(trajectory, 0.52, project=True)     # continued from the last good sample: the same as from it
     previous = paper.project(*reference_sample(trajectory, 0.5), TOLERANCE)
     expected = paper.project(*reference_sample(trajectory, 0.52), TOLERANCE, previous)
-    np.testing.assert_allclose(path.motion_copy()[0], expected.position, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(path.motion[0], expected.position, rtol=0, atol=1e-12)
 
 
 def test_a_jump_is_projected_from_home_pose(paper):
@@ -166,7 +166,7 @@ def test_a_jump_is_projected_from_home_pose(paper):
     path.sample(trajectory, 0.1, project=True)
     path.sample(trajectory, 1.9, project=True)         # far from the last sample: retried from home
     expected = paper.project(*reference_sample(trajectory, 1.9), TOLERANCE)
-    for got, name in zip(path.motion_copy(), ('position', 'quaternion', 'twist', 'accel')):
+    for got, name in zip(path.motion, ('position', 'quaternion', 'twist', 'accel')):
         np.testing.assert_allclose(got, getattr(expected, name), rtol=0, atol=1e-9, err_msg=name)
 
 
