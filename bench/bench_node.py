@@ -89,10 +89,10 @@ def bare_timer(rate_hz, seconds, executor_name):
     print(json.dumps(result))
 
 
-def tick_work():
-    """The library part of a tick of the shipped paper config, without ROS: (work(k) for the k-th tick, its
-    description): the node's SamplePath sampling (projected) and solving the paper's 100 Hz trajectory at k ms, and
-    the efforts message filled (by the kernel, as the tick does it for effort_output force)."""
+def tick_work(kind='quintic', projected=True):
+    """The library part of a tick of the shipped paper config, without ROS: work(k), the k-th tick's. The node's
+    SamplePath samples the paper's 100 Hz `kind` trajectory at k ms (modulo 9 s), projects it if `projected`, and the
+    kernel solves it into the efforts message, which is then stamped (as the tick does for effort_output force)."""
     from pm_dynamics import Manipulator
     from pm_dynamics.motion import paper_example
     from pm_dynamics.motion.trajectory import Trajectory
@@ -102,13 +102,13 @@ def tick_work():
     manipulator = Manipulator.from_yaml(CONFIG / 'up_spr_spu.yaml')
     times = np.arange(1001) / 100.0
     m = paper_example.motion(times)
-    trajectory = Trajectory(times, m.position, m.quaternion, m.twist, m.accel)
-    path = manipulator.sample_path(DEFAULT_PROJECTION_TOLERANCE)
+    trajectory = Trajectory(times, m.position, m.quaternion, m.twist, m.accel if kind == 'quintic' else None)
+    path = manipulator.sample_path(DEFAULT_PROJECTION_TOLERANCE if projected else None)
     message = SerializedJointState(list(manipulator.names))
 
     def work(k):
-        path.sample(trajectory, (k % 9000) * 1e-3, True)
-        path.solve_into(message.position, message.velocity, message.effort)    # as the tick: into the message
+        path.sample(trajectory, (k % 9000) * 1e-3, projected)
+        path.solve_into(message.position, message.velocity, message.effort)
         message.serialized(k)
     return work
 
@@ -469,27 +469,14 @@ def print_node_run(rate, label, bare, ticks, compute, failed, arrivals):
               f'largest interval {max(gap):6.2f} ms (quiet {max(quiet):6.2f} ms)')
 
 
-def tick_calls_in_process(kind, projected, ticks=4000, rate_hz=1000.0):
-    """The tick's own calls in this process, without ROS (us per tick, median of 5 rounds): the tick's SamplePath
-    (kernels.sample_path) sampling the paper's 100 Hz `kind` trajectory along its first 4 s, projecting it when
-    `projected` (as the tick does), then solving into three arrays (as the tick does into its message)."""
-    from pm_dynamics import Manipulator
-    from pm_dynamics.motion import paper_example
-    from pm_dynamics.motion.trajectory import Trajectory
-    from pm_dynamics.tolerances import DEFAULT_PROJECTION_TOLERANCE
-    from ros_helpers import CONFIG
-    manipulator = Manipulator.from_yaml(CONFIG / 'up_spr_spu.yaml')
-    times = np.arange(1001) / 100.0
-    m = paper_example.motion(times)
-    trajectory = Trajectory(times, m.position, m.quaternion, m.twist, m.accel if kind == 'quintic' else None)
-    path = manipulator.sample_path(DEFAULT_PROJECTION_TOLERANCE if projected else None)
-    outputs = [np.empty(len(manipulator.names)) for _ in range(3)]     # lengths, rates, forces (the tick's message)
-    rounds = []
+def tick_calls_in_process(kind, projected, ticks=4000):
+    """The tick's own calls in this process, without ROS (us per tick, median of 5 rounds): tick_work of the paper's
+    `kind` trajectory along its first 4 s at 1 kHz."""
+    work, rounds = tick_work(kind, projected), []
     for _ in range(5):
         began = time.perf_counter()
         for k in range(ticks):
-            path.sample(trajectory, k / rate_hz, projected)
-            path.solve_into(*outputs)
+            work(k)
         rounds.append((time.perf_counter() - began) / ticks * 1e6)
     return statistics.median(rounds)
 
@@ -506,8 +493,8 @@ def projection_runs(options):
           f'{DIAGNOSTICS_PERIOD:g} s diagnostics windows of their p50 / p99)')
     alone = {(kind, projected): tick_calls_in_process(kind, projected)
              for kind, projected in (('quintic', False), ('quintic', True), ('cubic', True))}
-    print(f'  in this process, without ROS, the tick\'s SamplePath: sample (+ projection) + solve per tick: quintic '
-          f'{alone["quintic", False]:.1f} us, projected {alone["quintic", True]:.1f} us; cubic projected '
+    print(f'  in this process, without ROS, the tick\'s SamplePath: sample (+ projection) + solve + fill per tick: '
+          f'quintic {alone["quintic", False]:.1f} us, projected {alone["quintic", True]:.1f} us; cubic projected '
           f'{alone["cubic", True]:.1f} us')
     with tempfile.TemporaryDirectory() as directory:
         full_motion = params_without_independent_coordinates(directory)
