@@ -274,8 +274,13 @@ def test_a_trajectory_built_in_steps_is_the_same_trajectory():
     stepped = Trajectory(**points, pause=lambda: pauses.append(1))
     whole = Trajectory(**points)
     assert len(pauses) == 3 + 3       # between the slices of the checks, then of the segments
+    # The same to rounding: numpy's vector loops may round the elements at a slice's end (its remainder loop)
+    # otherwise than the same elements inside a longer array (seen on an AMD EPYC: 11 of 442 512 coefficients, by
+    # 2e-16).
     for name in ('times', 'position', 'quaternion', 'twist', 'accel', '_coefficients'):
-        np.testing.assert_array_equal(getattr(stepped, name), getattr(whole, name))
+        whole_values = getattr(whole, name)
+        np.testing.assert_allclose(getattr(stepped, name), whole_values, rtol=0,
+                                   atol=1e-14 * np.abs(whole_values).max())
 
 
 @pytest.mark.parametrize('point', [5, STEP - 1, STEP, 2 * STEP + 1])

@@ -419,7 +419,9 @@ def test_single_sample_gives_unbatched_results():
     batch = solve(mechanism, motion)
     one = reference_solution(mechanism, motion.position[1], motion.quaternion[1], motion.twist[1], motion.accel[1])
     assert one.forces.shape == (3,) and one.limb_omega.shape == (3, 3) and one.twist_basis.shape == (6, 3)
-    assert np.allclose(one.forces, batch.forces[1], rtol=1e-13, atol=0.0)
+    # Equal to rounding: the reference differentiates numerically, and one sample's arithmetic rounds otherwise than a
+    # batch's (2e-13 relative seen on an AMD EPYC).
+    assert np.abs(one.forces - batch.forces[1]).max() <= 1e-12 * np.abs(batch.forces[1]).max()
 
 
 def test_an_unnormalized_quaternion_is_normalized():
