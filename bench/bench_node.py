@@ -5,9 +5,11 @@
                                                                 [--stream-rate HZ] [--node-param NAME:=VALUE ...]
                                                                 [--params FILE] [--projection]
                                                                 [--fastdds-profile FILE]
+                                                                [--compare-param NAME:=VALUE]
 
 For each rate, in one run: bare rclpy timers at that rate (their own processes, nothing in the callback but reading
-the clock), on the EventsExecutor the node uses and on SingleThreadedExecutor, then the node (its own process, the
+the clock, their thread scheduled as the node's ticks: its thread_priority, pm_dynamics.ros.scheduling), on the
+EventsExecutor the node uses and on SingleThreadedExecutor, then the node (its own process, the
 paper's example following the paper's 100 Hz trajectory) for the same time. Printed:
 
 - achieved tick rate and period p50/p99: bare timers (their callbacks' clock) and node (its efforts' stamps);
@@ -32,6 +34,9 @@ motor_torque (the efforts the intake's figures wait for are then that quantity).
 --fastdds-profile FILE: each rate's node runs four times, alternately without and with FILE as its Fast DDS XML
 profile (FASTRTPS_DEFAULT_PROFILES_FILE, the name Fast DDS 2.x reads, in the node's environment only; this process's
 peers keep the defaults), each run's figures labelled: the machine's noise is seen between the runs of one kind.
+
+--compare-param NAME:=VALUE: likewise, alternately without and with that parameter of the node (e.g.
+thread_priority:=0: the ticks normally scheduled), the bare timers of each run scheduled as its node.
 
 --projection: the cost of projecting a lower-mobility mechanism's input (pm_dynamics.ros.lower_mobility), in three
 node runs per rate: the paper's mechanism without independent_coordinates following its 100 Hz quintic trajectory (the
@@ -60,13 +65,16 @@ PARTS = ('sampling', 'solve', 'message fill', 'publish')
 EXECUTORS = ('EventsExecutor', 'SingleThreadedExecutor')
 
 
-def bare_timer(rate_hz, seconds, executor_name):
-    """Child mode: an rclpy timer at rate_hz doing nothing but reading the clock; prints its statistics."""
+def bare_timer(rate_hz, seconds, executor_name, priority):
+    """Child mode: an rclpy timer at rate_hz doing nothing but reading the clock, its thread scheduled as the node's
+    ticks are with thread_priority `priority` (pm_dynamics.ros.scheduling); prints its statistics."""
     import rclpy
+    from pm_dynamics.ros.scheduling import use_fifo
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.experimental import EventsExecutor
     from rclpy.task import Future
     rclpy.init()
+    scheduling, _ = use_fifo(priority)
     node = rclpy.create_node('bench_bare_timer')
     stamps = []
     node.create_timer(1.0 / rate_hz, lambda: stamps.append(node.get_clock().now().nanoseconds))
@@ -86,6 +94,7 @@ def bare_timer(rate_hz, seconds, executor_name):
     rclpy.shutdown()
     result = period_statistics(np.array(stamps[first:]))
     result['cpu_per_tick_us'] = cpu / (len(stamps) - first) * 1e6
+    result['scheduling'] = scheduling
     print(json.dumps(result))
 
 
@@ -113,10 +122,12 @@ def tick_work(kind='quintic', projected=True):
     return work
 
 
-def work_timer(rate_hz, seconds):
+def work_timer(rate_hz, seconds, priority):
     """Child mode: the machine's baseline for the node's compute. The same tick_work, timed (perf_counter) in the
-    callback of a bare rclpy timer at rate_hz (EventsExecutor, the node's) and in a hot loop; prints both."""
+    callback of a bare rclpy timer at rate_hz (EventsExecutor, the node's; scheduled as bare_timer) and in a hot
+    loop; prints both."""
     import rclpy
+    from pm_dynamics.ros.scheduling import use_fifo
     from rclpy.experimental import EventsExecutor
     from rclpy.task import Future
     work, durations = tick_work(), []
@@ -126,6 +137,7 @@ def work_timer(rate_hz, seconds):
         work(len(durations))
         durations.append(time.perf_counter() - began)
     rclpy.init()
+    use_fifo(priority)
     node = rclpy.create_node('bench_work_timer')
     node.create_timer(1.0 / rate_hz, callback)
     executor, never = EventsExecutor(), Future()
@@ -152,11 +164,12 @@ def period_statistics(stamps_ns):
             'period_p50': float(np.percentile(periods, 50)), 'period_p99': float(np.percentile(periods, 99))}
 
 
-def run_bare_timer(rate_hz, seconds, domain, executor_name):
-    """A bare timer child (executor_name: one of EXECUTORS, or 'work': work_timer); its printed figures."""
+def run_bare_timer(rate_hz, seconds, domain, executor_name, priority):
+    """A bare timer child (executor_name: one of EXECUTORS, or 'work': work_timer) at the node's thread_priority;
+    its printed figures."""
     from ros_helpers import ros_environment
-    mode = ['--work-timer', str(rate_hz), str(seconds)] if executor_name == 'work' else [
-        '--bare-timer', str(rate_hz), str(seconds), executor_name]
+    mode = ['--work-timer', str(rate_hz), str(seconds), str(priority)] if executor_name == 'work' else [
+        '--bare-timer', str(rate_hz), str(seconds), executor_name, str(priority)]
     out = subprocess.run([sys.executable, __file__] + mode, capture_output=True, text=True,
                          env=ros_environment(domain), check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
@@ -377,6 +390,7 @@ def run_node(rate_hz, seconds, domain, point_counts, repeats, stream_rate=None, 
             p99 = [float(w[f'{name} time p99 (ms)']) for w in windows]
             compute[name] = (statistics.median(p50), statistics.median(p99), max(p99))
         failed = windows[-1]['failed ticks']
+        ticks['scheduling'] = windows[-1]['tick thread scheduling']
 
         session = (client, recorder, publisher, diagnostics)
         arrivals = {}
@@ -402,14 +416,18 @@ def main():
                         help='measure the projection of a lower-mobility mechanism\'s input instead (docstring)')
     parser.add_argument('--fastdds-profile', type=Path, metavar='FILE',
                         help='run each rate\'s node also with this Fast DDS XML profile (docstring)')
-    parser.add_argument('--bare-timer', nargs=3, metavar=('RATE', 'SECONDS', 'EXECUTOR'), help=argparse.SUPPRESS)
-    parser.add_argument('--work-timer', nargs=2, metavar=('RATE', 'SECONDS'), help=argparse.SUPPRESS)
+    parser.add_argument('--compare-param', metavar='NAME:=VALUE',
+                        help='run each rate\'s node also with this parameter (docstring)')
+    parser.add_argument('--bare-timer', nargs=4, metavar=('RATE', 'SECONDS', 'EXECUTOR', 'PRIORITY'),
+                        help=argparse.SUPPRESS)
+    parser.add_argument('--work-timer', nargs=3, metavar=('RATE', 'SECONDS', 'PRIORITY'), help=argparse.SUPPRESS)
     options = parser.parse_args()
     if options.bare_timer:
-        rate, seconds, executor = options.bare_timer
-        return bare_timer(float(rate), float(seconds), executor)
+        rate, seconds, executor, priority = options.bare_timer
+        return bare_timer(float(rate), float(seconds), executor, int(priority))
     if options.work_timer:
-        return work_timer(*map(float, options.work_timer))
+        rate, seconds, priority = options.work_timer
+        return work_timer(float(rate), float(seconds), int(priority))
 
     if options.projection:
         return projection_runs(options)
@@ -421,24 +439,46 @@ def main():
     print(f'pm_dynamics_node benchmark: {params_file.name}, solver backend {manipulator.backend}, efforts {output}, '
           f'following {following}; {os.cpu_count()} CPUs; {options.seconds:g} s per run'
           + (f'; node parameters {" ".join(options.node_param)}' if options.node_param else ''))
-    profiles = [None, options.fastdds_profile.resolve()] * 2 if options.fastdds_profile else [None]
     for rate in options.rates:
         domain = unique_domain_id()
-        bare = {name: run_bare_timer(rate, options.seconds, domain, name) for name in EXECUTORS + ('work',)}
-        for profile in profiles:
-            node_env = {'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)} if profile else None
+        for label, node_env, node_params in variants(options):
+            priority = thread_priority(node_params)
+            bare = {name: run_bare_timer(rate, options.seconds, domain, name, priority)
+                    for name in EXECUTORS + ('work',)}
             run = run_node(rate, options.seconds, domain, options.points, options.repeats, options.stream_rate,
-                           options.node_param, params_file, node_env=node_env)
-            label = '' if not options.fastdds_profile else (
-                f' (node with Fast DDS profile {profile.name})' if profile else ' (node without a Fast DDS profile)')
+                           node_params, params_file, node_env=node_env)
             print_node_run(rate, label, bare, *run)
     return 0
+
+
+def variants(options):
+    """(label, the node's environment, its parameters) of each node run at one rate: the one run asked for, or with
+    --fastdds-profile / --compare-param four alternating runs, without and with it."""
+    if options.fastdds_profile:
+        profile = options.fastdds_profile.resolve()
+        return [(' (node without a Fast DDS profile)', None, options.node_param),
+                (f' (node with Fast DDS profile {profile.name})', {'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)},
+                 options.node_param)] * 2
+    if options.compare_param:
+        return [(' (as given)', None, options.node_param),
+                (f' (with {options.compare_param})', None, options.node_param + [options.compare_param])] * 2
+    return [('', None, options.node_param)]
+
+
+def thread_priority(node_params):
+    """The node's thread_priority with these parameters (the last given, else its default)."""
+    from pm_dynamics.model.node_settings import NODE_SETTINGS
+    priority = NODE_SETTINGS['thread_priority'].default
+    for param in node_params:
+        name, _, value = param.partition(':=')
+        priority = int(value) if name == 'thread_priority' else priority
+    return priority
 
 
 def print_node_run(rate, label, bare, ticks, compute, failed, arrivals):
     """The figures of one node run at `rate` beside the bare timers'."""
     events = bare['EventsExecutor']
-    print(f'\nrate_hz {rate:g}{label}')
+    print(f'\nrate_hz {rate:g}{label}; ticks {ticks["scheduling"]} (bare timers: {events["scheduling"]})')
     print(f'  achieved tick rate   bare timer: {events["rate"]:.1f} Hz (EventsExecutor), '
           f'{bare["SingleThreadedExecutor"]["rate"]:.1f} Hz (SingleThreadedExecutor); node {ticks["rate"]:.1f} Hz '
           f'({100 * ticks["rate"] / events["rate"]:.1f} % of the EventsExecutor timer)')

@@ -210,3 +210,37 @@ def efforts_array(messages):
 def diagnostic_values(message):
     """{key: value} of the first status of a DiagnosticArray."""
     return {kv.key: kv.value for kv in message.status[0].values}
+
+
+def thread_scheduling(pid):
+    """[(thread id, name, policy (os.SCHED_*), real-time priority, nice)] of every thread of process `pid` (Linux)."""
+    threads = []
+    for task in sorted(Path(f'/proc/{pid}/task').iterdir(), key=lambda path: int(path.name)):
+        tid = int(task.name)
+        try:
+            threads.append((tid, (task / 'comm').read_text().strip(), os.sched_getscheduler(tid),
+                            os.sched_getparam(tid).sched_priority, os.getpriority(os.PRIO_PROCESS, tid)))
+        except (FileNotFoundError, ProcessLookupError):      # a thread that just ended
+            pass
+    return threads
+
+
+def check_tick_scheduling(pid, scheduling, output, priority=50):
+    """That the node `pid`, whose diagnostics say `scheduling` ('tick thread scheduling') and whose log is `output`,
+    runs as its thread_priority `priority` asks (pm_dynamics.ros.scheduling): under SCHED_FIFO at it its spinning
+    thread (the process's first) and the EventsExecutor's timers thread, and no other; the intake thread normally
+    scheduled at nice +10. Where the OS refused SCHED_FIFO, the node said so and no thread has it."""
+    from pm_dynamics.ros.scheduling import INTAKE_NICE_INCREMENT
+    threads = thread_scheduling(pid)
+    fifo = [t for t in threads if t[2] == os.SCHED_FIFO]
+    nice = threads[0][4]
+    assert [t for t in threads if t[4] == min(19, nice + INTAKE_NICE_INCREMENT) and t[2] == os.SCHED_OTHER], \
+        f'no intake thread normally scheduled at nice +{INTAKE_NICE_INCREMENT}: {threads}'
+    if priority == 0:
+        assert scheduling == 'normal (thread_priority 0)' and not fifo, (scheduling, threads)
+    elif scheduling == f'SCHED_FIFO {priority}':
+        assert [(t[0], t[3]) for t in fifo[:1]] == [(pid, priority)] and len(fifo) == 2, threads
+        assert all(t[3] == priority for t in fifo), threads
+    else:
+        assert scheduling.startswith(f'normal (SCHED_FIFO {priority} refused: ') and not fifo, (scheduling, threads)
+        assert 'thread_priority: the OS refused SCHED_FIFO' in output and 'rtprio' in output, output

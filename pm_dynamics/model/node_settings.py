@@ -72,6 +72,10 @@ NODE_SETTINGS = {
                              'force (N, the rigid-body force), actuator_force (N, force + friction + rotor inertia) '
                              'or motor_torque (N m, needs transmissions); default actuator_force when friction is '
                              'configured, else force', choices=tuple(EFFORT_OUTPUTS), check=check_effort_output),
+    'thread_priority': Setting(50, 'SCHED_FIFO priority (1 .. 99) of the thread that runs the ticks, as '
+                                   'ros2_control\'s controller_manager sets for its update loop; 0: the OS\'s normal '
+                                   'scheduling. Where the OS refuses it (no rtprio permission) the node warns and runs '
+                                   'normally scheduled', (0, 99)),
     'markers_rate': Setting(0.0, 'If above 0, publish ~/markers (visualization_msgs/MarkerArray: limbs coloured by '
                                  'their force, the platform) at this rate (Hz)', (0.0, 100.0)),
 }

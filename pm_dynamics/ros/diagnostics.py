@@ -1,5 +1,6 @@
 """The node's /diagnostics: what the ticks did since the last report, and the state of its inputs."""
 
+import threading
 from array import array
 
 import numpy as np
@@ -11,24 +12,18 @@ from .streams import StreamSample
 PARTS = ('sampling', 'solve', 'message fill', 'publish')
 
 
-class TickStats:
-    """The ticks since the last report: compute time per tick (sampling + solve + message fill + publish) and its
-    parts, for the last CAPACITY ticks of the window (buffers allocated once); the longest compute and the longest
-    interval between the starts of two ticks; counts (failed ticks, ticks whose forces were held at force_limits)."""
+class TickWindow:
+    """The ticks of one diagnostics window, as TickStats.take_window left them: counts, the longest compute and
+    interval (s), the starts (perf_counter s) of the last tick before the window (`anchor`; None before the first
+    tick), of its first and of its last tick, and `times` (1 + len(PARTS), n) s: compute then each part per tick."""
 
-    CAPACITY = 1 << 16
     MIN_INTERVALS = 10      # fewer in a window (the first trajectory just came): the rate is not judged yet
 
-    def __init__(self):
-        self.columns = [array('d', bytes(8 * self.CAPACITY)) for _ in range(1 + len(PARTS))]
-        self.last_began = None
-        self.reset()
-
-    def reset(self):
-        """A new window."""
-        self.anchor = self.last_began       # the last tick before this window; None before the first tick
-        self.first_began = None
-        self.ticks, self.failed, self.saturated, self.longest_compute, self.longest_interval = 0, 0, 0, 0.0, 0.0
+    def __init__(self, ticks, failed, saturated, longest_compute, longest_interval, anchor, first_began, last_began,
+                 times):
+        self.ticks, self.failed, self.saturated = ticks, failed, saturated
+        self.longest_compute, self.longest_interval = longest_compute, longest_interval
+        self.anchor, self.first_began, self.last_began, self.times = anchor, first_began, last_began, times
 
     def rate(self):
         """(ticks per second over this window, intervals measured): from the last tick before the window (or, for
@@ -40,29 +35,75 @@ class TickStats:
             return None, 0
         return intervals / (self.last_began - start), intervals
 
-    def add(self, began, sampled, solved, filled, done, failed=False):
-        """One tick from its perf_counter marks: start, sampled, solved, messages filled, published."""
-        i = self.ticks % self.CAPACITY
-        compute, sampling, solve, fill, publish = self.columns
-        compute[i], sampling[i], solve[i], fill[i], publish[i] = (done - began, sampled - began, solved - sampled,
-                                                                  filled - solved, done - filled)
-        self.longest_compute = max(self.longest_compute, done - began)
-        if self.last_began is not None:
-            self.longest_interval = max(self.longest_interval, began - self.last_began)
-        if self.first_began is None:
-            self.first_began = began
-        self.last_began = began
-        self.ticks += 1
-        self.failed += failed
-
     def percentiles(self):
         """p50 and p99 (ms) of compute, then of each of PARTS, over this window: (2, 1 + len(PARTS)); and the
-        mean compute (ms)."""
-        n = min(self.ticks, self.CAPACITY)
+        mean compute (ms). numpy's percentile (its default, linear interpolation between the order statistics at
+        q (n - 1)), from one partition at the four order statistics it needs: a tenth of np.percentile's time."""
+        n = self.times.shape[1]
         if n == 0:
-            return np.zeros((2, len(self.columns))), 0.0
-        times = np.array([np.frombuffer(column, dtype=float, count=n) for column in self.columns]) * 1e3
-        return np.percentile(times, [50, 99], axis=1), float(times[0].mean())
+            return np.zeros((2, self.times.shape[0])), 0.0
+        times = self.times * 1e3
+        at = np.array([0.5, 0.99]) * (n - 1)
+        low = np.floor(at).astype(int)
+        high = np.minimum(low + 1, n - 1)
+        ordered = np.partition(times, np.unique(np.concatenate([low, high])), axis=1)
+        fraction = (at - low)[:, None]
+        return (ordered[:, low].T * (1.0 - fraction) + ordered[:, high].T * fraction), float(times[0].mean())
+
+
+class TickStats:
+    """The ticks since the last report: compute time per tick (sampling + solve + message fill + publish) and its
+    parts, for the last CAPACITY ticks of the window (buffers allocated once); the longest compute and the longest
+    interval between the starts of two ticks; counts (failed ticks, ticks whose forces were held at force_limits).
+    The ticks `add` to it and the diagnostics thread takes a window from it (`take_window`), under one lock held
+    for microseconds: a window neither loses a tick nor counts one twice."""
+
+    CAPACITY = 1 << 16
+
+    def __init__(self):
+        self.columns = [array('d', bytes(8 * self.CAPACITY)) for _ in range(1 + len(PARTS))]
+        self.lock = threading.Lock()
+        self.restart()
+
+    def restart(self):
+        """A new start (the lifecycle node's activation): the next window's rate is not measured across the time
+        before it."""
+        with self.lock:
+            self.last_began = None
+            self._reset()
+
+    def _reset(self):
+        self.anchor = self.last_began       # the last tick before this window; None before the first tick
+        self.first_began = None
+        self.ticks, self.failed, self.saturated, self.longest_compute, self.longest_interval = 0, 0, 0, 0.0, 0.0
+
+    def add(self, began, sampled, solved, filled, done, failed=False, saturated=False):
+        """One tick from its perf_counter marks: start, sampled, solved, messages filled, published; whether it
+        failed, whether its forces were held at force_limits."""
+        with self.lock:
+            i = self.ticks % self.CAPACITY
+            compute, sampling, solve, fill, publish = self.columns
+            compute[i], sampling[i], solve[i], fill[i], publish[i] = (done - began, sampled - began, solved - sampled,
+                                                                      filled - solved, done - filled)
+            self.longest_compute = max(self.longest_compute, done - began)
+            if self.last_began is not None:
+                self.longest_interval = max(self.longest_interval, began - self.last_began)
+            if self.first_began is None:
+                self.first_began = began
+            self.last_began = began
+            self.ticks += 1
+            self.failed += failed
+            self.saturated += saturated
+
+    def take_window(self):
+        """The TickWindow of the ticks since the last one taken (their times copied), and a new window."""
+        with self.lock:
+            n = min(self.ticks, self.CAPACITY)
+            times = np.array([np.frombuffer(column, dtype=float, count=n) for column in self.columns])
+            window = TickWindow(self.ticks, self.failed, self.saturated, self.longest_compute, self.longest_interval,
+                                self.anchor, self.first_began, self.last_began, times)
+            self._reset()
+        return window
 
 
 def _state(current, now):
@@ -79,28 +120,29 @@ def _state(current, now):
     return 'holding the last point' if t > trajectory.end else 'following'
 
 
-def _rate_text(current, stats, rate):
+def _rate_text(current, window, rate):
     if current is None:
         return 'idle'
     if rate is None:
-        return '0.0' if stats.ticks == 0 and stats.anchor is not None else 'starting'
+        return '0.0' if window.ticks == 0 and window.anchor is not None else 'starting'
     return f'{rate:.1f}'
 
 
-def _slow(rate, intervals, stats, rate_hz):
+def _slow(rate, intervals, window, rate_hz):
     """Below 90 % of rate_hz, judged on MIN_INTERVALS intervals at least (or no tick in a whole window)."""
     if rate is None:
-        return stats.ticks == 0 and stats.anchor is not None
-    return intervals >= stats.MIN_INTERVALS and rate < 0.9 * rate_hz
+        return window.ticks == 0 and window.anchor is not None
+    return intervals >= window.MIN_INTERVALS and rate < 0.9 * rate_hz
 
 
-def diagnostics(node, tick, stats, stamp):
+def diagnostics(node, tick, window, stamp):
     """The DiagnosticArray of `node` (its current trajectory, wrench, rejections, intake) and its `tick`
-    (EffortTick) over the window of `stats`, stamped `stamp` (a rclpy Time)."""
+    (EffortTick) over `window` (TickWindow), stamped `stamp` (a rclpy Time)."""
     now, current = stamp.nanoseconds, node.current
-    rate, intervals = stats.rate()
-    (p50, p99), mean = stats.percentiles()
-    condition = float(tick.last_result.condition) if tick.last_result is not None else float('nan')
+    rate, intervals = window.rate()
+    (p50, p99), mean = window.percentiles()
+    result = tick.last_result
+    condition = float(result.condition) if result is not None else float('nan')
     wrench_age = (now - node.wrench_ns) * 1e-9 if node.wrench is not None else None
     mechanism = node.manipulator.mechanism
     values = {
@@ -111,15 +153,16 @@ def diagnostics(node, tick, stats, stamp):
         'force limits': (f'force_limit_policy {mechanism.force_limit_policy}'
                          if node.manipulator.model.bounds.force_limited else 'none configured'),
         'tick rate configured (Hz)': f'{node.rate_hz:g}',
-        'tick rate achieved (Hz)': _rate_text(current, stats, rate),
+        'tick thread scheduling': node.scheduling,
+        'tick rate achieved (Hz)': _rate_text(current, window, rate),
         'compute time mean (ms)': f'{mean:.4f}',
-        'compute time max (ms)': f'{stats.longest_compute * 1e3:.4f}',
+        'compute time max (ms)': f'{window.longest_compute * 1e3:.4f}',
     }
     for name, low, high in zip(('compute',) + PARTS, p50, p99):
         values[f'{name} time p50 (ms)'] = f'{low:.4f}'
         values[f'{name} time p99 (ms)'] = f'{high:.4f}'
     values.update({
-        'longest interval between ticks (ms)': f'{stats.longest_interval * 1e3:.3f}',
+        'longest interval between ticks (ms)': f'{window.longest_interval * 1e3:.3f}',
         'trajectory arrival to first efforts (ms)':
             f'{tick.first_efforts_delay * 1e3:.3f}' if tick.first_efforts_delay is not None else 'none',
         'J_D condition number': f'{condition:.6g}',
@@ -147,12 +190,12 @@ def diagnostics(node, tick, stats, stamp):
     level, message = DiagnosticStatus.OK, values['state']
     if node.same_name.count > 1:
         level, message = DiagnosticStatus.ERROR, f'{node.same_name.count} nodes named {name} in the graph'
-    elif stats.failed:
-        level, message = DiagnosticStatus.ERROR, f'{stats.failed} ticks without efforts: {tick.last_failure}'
-    elif stats.saturated:
-        level, message = DiagnosticStatus.WARN, (f'{stats.saturated} ticks with forces held at force_limits '
+    elif window.failed:
+        level, message = DiagnosticStatus.ERROR, f'{window.failed} ticks without efforts: {tick.last_failure}'
+    elif window.saturated:
+        level, message = DiagnosticStatus.WARN, (f'{window.saturated} ticks with forces held at force_limits '
                                                  f'(limbs {tick.last_saturated})')
-    elif current is not None and _slow(rate, intervals, stats, node.rate_hz):
+    elif current is not None and _slow(rate, intervals, window, node.rate_hz):
         level, message = DiagnosticStatus.WARN, f'tick rate {rate or 0.0:.0f} Hz is below rate_hz {node.rate_hz:g}'
     status = DiagnosticStatus(level=level, name=f'{name}: inverse dynamics', message=message, hardware_id=name,
                               values=[KeyValue(key=k, value=v) for k, v in values.items()])

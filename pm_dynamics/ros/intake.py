@@ -10,7 +10,6 @@ sys.setswitchinterval, so the ticks get it within a fraction of a millisecond ev
 message: the latest message wins, the one being checked is dropped (and said so in the log).
 """
 
-import os
 import threading
 import time
 from dataclasses import dataclass, replace
@@ -21,28 +20,12 @@ from ..errors import MotionError, describe_first
 from ..motion.trajectory import STEP, Trajectory
 from ..solver import checks
 from . import lower_mobility
+from .scheduling import run_below_the_ticks
 from .trajectory_cdr import decode_trajectory
 
 # While the intake computes, a tick waits for the interpreter at most about this long (Python's default: 5 ms);
 # longer than a tick's compute, so that the intake does not take the interpreter back in the middle of a tick.
 SWITCH_INTERVAL_S = 0.0005
-
-
-# The intake thread's nice value above the node's (Linux: a thread has its own): when both want a core, the OS runs the
-# ticks first. 19 is the largest a process may set.
-INTAKE_NICE_INCREMENT = 10
-
-
-def lower_this_threads_priority(increment=INTAKE_NICE_INCREMENT):
-    """Raise the calling thread's nice value by ``increment`` (at most to 19); the new value, or None where the OS
-    has no per-thread nice values (it is then left as it is)."""
-    try:
-        thread = threading.get_native_id()
-        nice = min(19, os.getpriority(os.PRIO_PROCESS, thread) + increment)
-        os.setpriority(os.PRIO_PROCESS, thread, nice)
-    except (AttributeError, OSError):
-        return None
-    return nice
 
 
 @dataclass(frozen=True)
@@ -173,7 +156,7 @@ class TrajectoryIntake:
         self.subscription.close()
 
     def _run(self):
-        lower_this_threads_priority()
+        run_below_the_ticks()
         message = None
         while not self._stopping:
             try:

@@ -60,8 +60,7 @@ class DynamicsLifecycleNode(DynamicsNode, LifecycleNode):
         result = super().on_activate(state)          # the lifecycle publishers first
         with self._replacing:
             self.current, self.active = None, True
-        self.stats.last_began = None            # a new start: the rate is not measured across the inactive time
-        self.stats.reset()
+        self.stats.restart()            # a new start: the rate is not measured across the inactive time
         for timer in self.entities.timers:
             timer.reset()
         self.get_logger().info('active: ticking once a trajectory or a pose stream comes')

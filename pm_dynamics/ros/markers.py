@@ -64,8 +64,8 @@ def _marker(kind, marker_id, frame, width, lifetime_s, count):
 
 
 class MechanismMarkers:
-    """The MarkerArray of `node`'s mechanism (manipulator, base_frame), refilled from tick.last_pose and
-    tick.last_result by `publish`."""
+    """The MarkerArray of `node`'s mechanism (manipulator, base_frame), refilled from tick.last_sample by
+    `publish`."""
 
     def __init__(self, node, publisher, tick, rate_hz):
         self.publisher, self.tick = publisher, tick
@@ -95,7 +95,7 @@ class MechanismMarkers:
 
     def publish(self):
         """The markers of the last tick's pose and forces (nothing before the first efforts)."""
-        pose, result = self.tick.last_pose, self.tick.last_result
+        pose, result = self.tick.last_sample
         if pose is None or result is None:
             return
         position, quaternion = pose

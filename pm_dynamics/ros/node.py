@@ -13,8 +13,9 @@ same efforts as std_msgs/Float64MultiArray (effort_command_topic), JointTrajecto
 joint_trajectory_controller (joint_trajectory.py), ``~/markers`` (markers.py), and ``/diagnostics`` (tick.py,
 diagnostics.py). Every topic's QoS can be overridden (qos.py). lifecycle_node.py is the managed variant.
 
-Trajectory messages are checked whole on a thread of their own (intake.py) before one replaces the current
-trajectory between two ticks; one that fails is rejected (throttled log, diagnostics) and the current one goes on.
+The thread that spins the node runs the ticks under SCHED_FIFO at thread_priority where the OS allows it
+(scheduling.py). Trajectory messages are checked whole on a thread of their own, normally scheduled below it
+(intake.py), before one replaces the current trajectory between two ticks; one that fails is rejected (throttled log, diagnostics) and the current one goes on.
 A tick whose sample cannot be solved publishes nothing. Nothing is published before the first input.
 """
 
@@ -34,8 +35,9 @@ from visualization_msgs.msg import MarkerArray
 from ..errors import ConfigError
 from ..model import DEFAULT_NODE_NAME, MODELS
 from ..model.node_settings import EFFORT_OUTPUTS
-from . import conversions, lower_mobility, qos
+from . import conversions, lower_mobility, qos, scheduling
 from .arguments import node_arguments
+from .background import BackgroundWork
 from .diagnostics import TickStats, diagnostics
 from .entities import Entities
 from .graph import SameNameWatch
@@ -86,7 +88,8 @@ class DynamicsNode(Node):
             raise
         self.get_logger().info(
             f'{len(self.manipulator.names)} actuators {list(self.manipulator.names)}, model {self.model}, '
-            f'{self.rate_hz:g} Hz, efforts {self.effort_output} ({EFFORT_OUTPUTS[self.effort_output]}); waiting for '
+            f'{self.rate_hz:g} Hz ({self.scheduling}), efforts {self.effort_output} '
+            f'({EFFORT_OUTPUTS[self.effort_output]}); waiting for '
             f'{self.intake.subscription.topic_name} or '
             f'{self.streams.subscriptions[0].topic_name}')
         for name in qos.unused_overrides(self):
@@ -103,6 +106,11 @@ class DynamicsNode(Node):
         self.stamp_tolerance_ns = int(settings['stamp_tolerance'] * 1e9)
         self.rate_hz = settings['rate_hz']
         self.effort_output = settings['effort_output']     # what the efforts carry (tick.efforts_of)
+        # This thread spins the node (the lifecycle node's configure is one of its callbacks): before the timers, so
+        # that the executor's timers thread, made from it when it first spins one, takes the same (scheduling.py).
+        self.scheduling, refusal = scheduling.use_fifo(settings['thread_priority'])
+        if refusal is not None:
+            self.get_logger().warn(f'thread_priority: {refusal}; the ticks run normally scheduled')
 
         self.current = None               # Accepted: replaced whole by the intake, read once per tick
         self._replacing = threading.Lock()
@@ -124,15 +132,18 @@ class DynamicsNode(Node):
         self.streams = PoseStreams(self, made, settings['stream_filter'], self._accept)
         lower_mobility.set_up(self, settings['projection_tolerance'])
         self.measured = MeasuredPose(self, made, lambda reason: self._reject('joint_states', reason))
-        # A plain function: the EventsExecutor inspects a timer callback's signature at every call (~4 us for a
-        # function, ~10 us for a callable object).
-        made.timer(1.0 / self.rate_hz, lambda: self.tick())
-        made.timer(settings['diagnostics_period'], self._publish_diagnostics)
         self.markers = None
         if settings['markers_rate'] > 0.0:
             self.markers = MechanismMarkers(self, made.publisher(MarkerArray, '~/markers', qos.depth_qos(1)),
                                             self.tick, settings['markers_rate'])
-            made.timer(1.0 / settings['markers_rate'], self.markers.publish)
+        # The reports are composed off the ticks' thread (background.py); it stops before their publishers go.
+        reports = made.own(BackgroundWork(self.get_logger()))
+        # A plain function: the EventsExecutor inspects a timer callback's signature at every call (~4 us for a
+        # function, ~10 us for a callable object).
+        made.timer(1.0 / self.rate_hz, lambda: self.tick())
+        made.timer(settings['diagnostics_period'], lambda: reports.submit(self._publish_diagnostics))
+        if self.markers is not None:
+            made.timer(1.0 / settings['markers_rate'], lambda: reports.submit(self.markers.publish))
         self.same_name = SameNameWatch(self)
         made.keep(self.same_name.timer, self.destroy_timer)
         # The intake computes on another thread of this interpreter: let the ticks in within a fraction of a ms.
@@ -205,5 +216,5 @@ class DynamicsNode(Node):
         self.wrench_ns = self.get_clock().now().nanoseconds
 
     def _publish_diagnostics(self):
-        self.diagnostics_pub.publish(diagnostics(self, self.tick, self.stats, self.get_clock().now()))
-        self.stats.reset()
+        """On the reports' thread: the window of ticks since the last report, published."""
+        self.diagnostics_pub.publish(diagnostics(self, self.tick, self.stats.take_window(), self.get_clock().now()))

@@ -51,7 +51,9 @@ class EffortTick:
         self.stamp_ns = None        # of the last efforts published
         self.failed, self.last_failure, self.published = 0, 'none', 0
         self.refused_at_limits, self.saturated, self.last_saturated = 0, 0, 'none'
-        self.last_row, self.last_model, self._last_result = None, None, None    # of the last sample published
+        # Of the last sample published: (its row (SamplePath), model, SolveResult or None), one tuple so that the
+        # thread of the diagnostics and markers reads the three of one tick.
+        self.last = None
         # Efforts that are the rigid-body forces, with no force_limits to apply and no extras wanting the
         # SolveResult: the kernel writes lengths, rates and forces straight into the message (SamplePath.solve_into).
         self.straight = node.effort_output == 'force' and not node.manipulator.model.bounds.force_limited
@@ -90,8 +92,10 @@ class EffortTick:
             self.refused_at_limits += isinstance(err, ForceLimitError)
             return self._failed(began, sampled, describe_first(err.problems, lambda _: (f't = {t:.6g} s', None)))
         solved = time.perf_counter()
+        saturated = False
         if result is not None:
-            if result.saturated is not None and result.saturated.any():      # policy clamp: published, held
+            saturated = result.saturated is not None and bool(result.saturated.any())
+            if saturated:                                   # policy clamp: published, held
                 self._saturated(result.saturated)
             if not (np.isfinite(efforts).all() and np.isfinite(result.lengths).all()
                     and np.isfinite(result.velocities).all()):                # solve promises it: never NaN
@@ -106,31 +110,36 @@ class EffortTick:
         for extra in self.extras:
             extra(state, result, now)
         done = time.perf_counter()
-        self.last_row, self.last_model, self._last_result = path.row.copy(), node.model, result
+        self.last = (path.row.copy(), node.model, result)
         self.stamp_ns = now
         self.published += 1
         if state is not self.reported:
             self.reported = state
             if state.arrival is not None:
                 self.first_efforts_delay = done - state.arrival
-        self.stats.add(began, sampled, solved, filled, done)
-
-    @property
-    def last_pose(self):
-        """(position (3,), quaternion (4,)) of the last sample published, or None."""
-        return None if self.last_row is None else self.path.pose_of(self.last_row)
+        self.stats.add(began, sampled, solved, filled, done, saturated=saturated)
 
     @property
     def last_result(self):
         """The SolveResult of the last sample published (solved again on first access after a tick that went
         straight into the message), or None."""
-        if self._last_result is None and self.last_row is not None:
-            self._last_result = self.path.result_of(self.last_row, self.last_model)
-        return self._last_result
+        return self.last_sample[1]
+
+    @property
+    def last_sample(self):
+        """((position (3,), quaternion (4,)), SolveResult) of the last sample published, or (None, None)."""
+        last = self.last
+        if last is None:
+            return None, None
+        row, model, result = last
+        if result is None:
+            result = self.path.result_of(row, model)
+            if self.last is last:        # (a tick may have replaced it meanwhile: each tuple is of one sample)
+                self.last = (row, model, result)
+        return self.path.pose_of(row), result
 
     def _saturated(self, saturated):
         self.saturated += 1
-        self.stats.saturated += 1
         self.last_saturated = ', '.join(name for name, held in zip(self.names, saturated) if held)
         self.logger.warn(f'forces held at force_limits (force_limit_policy clamp): limbs {self.last_saturated}',
                          throttle_duration_sec=LOG_THROTTLE_S)

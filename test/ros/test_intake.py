@@ -15,8 +15,9 @@ from pm_dynamics.motion import paper_example
 from pm_dynamics.model import load_parameter_file
 from pm_dynamics.ros.conversions import trajectory_message
 from pm_dynamics.ros.demo_publisher import paper_trajectory_message
-from pm_dynamics.ros.intake import (INTAKE_NICE_INCREMENT, TrajectoryIntake, checked_trajectory, ends_in_the_past,
+from pm_dynamics.ros.intake import (TrajectoryIntake, checked_trajectory, ends_in_the_past,
                                     point_limit_problems)
+from pm_dynamics.ros.scheduling import INTAKE_NICE_INCREMENT
 from pm_dynamics.ros.trajectory_cdr import decode_trajectory
 from pm_dynamics.motion.trajectory import STEP, Trajectory
 

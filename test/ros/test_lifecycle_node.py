@@ -4,6 +4,7 @@ only while active, equal to Manipulator.solve; a bad configuration fails the con
 
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray
 from lifecycle_msgs.msg import Transition
 from geometry_msgs.msg import PoseStamped
 from lifecycle_msgs.srv import ChangeState, GetState
@@ -14,7 +15,7 @@ from pm_dynamics import Manipulator
 from pm_dynamics.motion import paper_example
 from pm_dynamics.ros.conversions import time_ns, trajectory_message
 
-from ros_helpers import CONFIG, Client, node_process, unique_domain_id
+from ros_helpers import CONFIG, Client, check_tick_scheduling, diagnostic_values, node_process, unique_domain_id
 
 
 class Lifecycle:
@@ -57,6 +58,7 @@ def test_the_transitions_start_and_stop_the_node():
         efforts = client.record(JointState, '/pm_dynamics/efforts')
         publisher = client.node.create_publisher(MultiDOFJointTrajectory, '/pm_dynamics/trajectory', 10)
         measured = client.record(PoseStamped, '/pm_dynamics/measured_pose')
+        diagnostics = client.record(DiagnosticArray, '/diagnostics')
         joint_states = client.node.create_publisher(JointState, '/pm_dynamics/joint_states', 10)
         lifecycle = Lifecycle(client)
         assert lifecycle.state() == 'unconfigured'
@@ -83,6 +85,11 @@ def test_the_transitions_start_and_stop_the_node():
         joint_states.publish(measured_lengths(client, 2))
         client.spin_until(lambda: measured, 10.0, 'the measured pose while active')
         np.testing.assert_allclose([m.effort for _, m in efforts[-10:]], np.tile(forces, (10, 1)), rtol=0, atol=1e-9)
+        # configure ran on the thread that spins the node: it and the executor's timers thread run the ticks.
+        seen = len(diagnostics)
+        client.spin_until(lambda: len(diagnostics) > seen, 10.0, 'diagnostics while active')
+        check_tick_scheduling(node.process.pid, diagnostic_values(diagnostics[-1][1])['tick thread scheduling'],
+                              node.output())
 
         assert lifecycle.set(Transition.TRANSITION_DEACTIVATE) and lifecycle.state() == 'inactive'
         stopped = client.now_ns()
@@ -106,6 +113,10 @@ def test_the_transitions_start_and_stop_the_node():
         publisher.publish(set_point(client, 4)[0])
         count = len(efforts)
         client.spin_until(lambda: len(efforts) > count + 5, 10.0, 'efforts after a second configure')
+        seen = len(diagnostics)
+        client.spin_until(lambda: len(diagnostics) > seen, 10.0, 'diagnostics after a second configure')
+        check_tick_scheduling(node.process.pid, diagnostic_values(diagnostics[-1][1])['tick thread scheduling'],
+                              node.output())
 
         assert lifecycle.set(Transition.TRANSITION_ACTIVE_SHUTDOWN)
         assert node.wait(timeout=10.0) == 0, node.output()       # finalized: the process ends

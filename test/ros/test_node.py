@@ -29,8 +29,8 @@ from pm_dynamics.ros.demo_publisher import paper_trajectory_message
 from pm_dynamics.motion.so3 import matrix_to_quaternion
 from pm_dynamics.motion.trajectory import Trajectory
 
-from ros_helpers import (CONFIG, Client, Process, ament_prefix, diagnostic_values, efforts_array, installed_executable,
-                         node_process, params_file_for, unique_domain_id)
+from ros_helpers import (CONFIG, Client, Process, ament_prefix, check_tick_scheduling, diagnostic_values, efforts_array,
+                         installed_executable, node_process, params_file_for, unique_domain_id)
 
 # Quintic interpolation of the paper's motion between its 100 Hz points is exact to ~1e-11 m/s^2 in the
 # accelerations (test_trajectory), i.e. ~1e-9 N in the forces; the improved and classical models differ by 1e-6 ..
@@ -438,6 +438,22 @@ def test_diagnostics_report_rates_compute_time_condition_and_counts(paper):
     assert float(values['longest interval between ticks (ms)']) > 0.0
     assert values['failed ticks'] == '0' and int(values['efforts published']) > 0
     assert values['wrench age (s)'] == 'none' and values['wrench applied'] == 'False'
+
+
+def test_the_ticks_run_under_sched_fifo_and_the_intake_below_them(paper):
+    values = diagnostic_values(paper.next_diagnostics())
+    check_tick_scheduling(paper.node.process.pid, values['tick thread scheduling'], paper.node.output())
+
+
+def test_with_thread_priority_0_every_thread_is_normally_scheduled():
+    domain = unique_domain_id()
+    with node_process(domain, ros_args=['-p', 'thread_priority:=0', '-p', 'diagnostics_period:=0.2']) as node, \
+            Client(domain) as client:
+        diagnostics = client.record(DiagnosticArray, '/diagnostics')
+        client.spin_until(lambda: diagnostics, 15.0, 'diagnostics')
+        check_tick_scheduling(node.process.pid, diagnostic_values(diagnostics[-1][1])['tick thread scheduling'],
+                              node.output(), priority=0)
+        assert node.stop() == 0, node.output()
 
 
 # -- a second node: another mechanism (6-DOF), another node name, a remapped topic, the command output, a wrench ---

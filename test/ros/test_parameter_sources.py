@@ -249,7 +249,7 @@ def test_the_node_says_what_its_efforts_carry(verdicts):
                          ('effort_output actuator_force without friction', 'actuator_force (N)')):
         (manipulator, _), _, (_, node_output, _) = verdicts[name]
         assert manipulator.configuration.settings['effort_output'] == output.split()[0]
-        assert f'Hz, efforts {output}; waiting for' in node_output, node_output
+        assert f'), efforts {output}; waiting for' in node_output, node_output      # after the rate's scheduling
 
 
 def test_a_shared_parameter_after_the_own_section_wins_as_in_rclpy(verdicts):
