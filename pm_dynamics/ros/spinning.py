@@ -9,6 +9,10 @@ stop it), so it is spun in steps with a timeout: spin_until_future_complete of a
 dispatches every event of the step in C++ (spin_once would come back to Python, and take the interpreter lock, after
 each callback). The package's executables take signals as a stop.StopRequest and pass it as `done`.
 
+The thread that calls spin() runs the ticks: the node has put it under SCHED_FIFO (its thread_priority) before it
+made its timers, and the EventsExecutor's timers thread, made from it at the first spin, inherits that
+(scheduling.py).
+
 Before spinning, the objects made so far (the imports, rclpy, the node: ~40 000 tracked by the garbage collector) are
 frozen (gc.freeze): a full collection, which holds the interpreter lock while it scans them all, took 14-25 ms here,
 a stall of 14-25 ticks at 1 kHz; frozen, they are never scanned again, and a collection scans only what came after.
