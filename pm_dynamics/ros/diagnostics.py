@@ -38,7 +38,7 @@ class TickWindow:
     def percentiles(self):
         """p50 and p99 (ms) of compute, then of each of PARTS, over this window: (2, 1 + len(PARTS)); and the
         mean compute (ms). numpy's percentile (its default, linear interpolation between the order statistics at
-        q (n - 1)), from one partition at the four order statistics it needs: a tenth of np.percentile's time."""
+        q (n - 1)), from one partition at the four order statistics it needs: half np.percentile's time."""
         n = self.times.shape[1]
         if n == 0:
             return np.zeros((2, self.times.shape[0])), 0.0

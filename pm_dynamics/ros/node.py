@@ -14,9 +14,11 @@ joint_trajectory_controller (joint_trajectory.py), ``~/markers`` (markers.py), a
 diagnostics.py). Every topic's QoS can be overridden (qos.py). lifecycle_node.py is the managed variant.
 
 The thread that spins the node runs the ticks under SCHED_FIFO at thread_priority where the OS allows it
-(scheduling.py). Trajectory messages are checked whole on a thread of their own, normally scheduled below it
-(intake.py), before one replaces the current trajectory between two ticks; one that fails is rejected (throttled log, diagnostics) and the current one goes on.
-A tick whose sample cannot be solved publishes nothing. Nothing is published before the first input.
+(scheduling.py); the other work is done on threads normally scheduled below it. Trajectory messages are checked whole
+on a thread of their own (intake.py) before one replaces the current trajectory between two ticks; one that fails is
+rejected (throttled log, diagnostics) and the current one goes on. The diagnostics and the markers are composed and
+published on another (background.py). A tick whose sample cannot be solved publishes nothing. Nothing is published
+before the first input.
 """
 
 import sys
