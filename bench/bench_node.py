@@ -324,12 +324,20 @@ def bench_manipulator(params_file, node_params):
     from pm_dynamics import Manipulator
     from pm_dynamics.ros.tick import efforts_of
     manipulator = Manipulator.from_yaml(params_file)
-    output = manipulator.configuration.settings['effort_output']
-    for param in node_params:
-        name, _, value = param.partition(':=')
-        output = value if name == 'effort_output' else output
+    output = node_setting(manipulator, node_params, 'effort_output')
     manipulator.efforts_of = efforts_of(output)
     return manipulator, output
+
+
+def node_setting(manipulator, node_params, name):
+    """The node's setting `name` with the parameter file `manipulator` was read from and these NAME:=VALUE rules:
+    the last rule for it (its value read as YAML, as rcl reads -p values), else the file's (or its default)."""
+    import yaml
+    value = manipulator.configuration.settings[name]
+    for param in node_params:
+        key, _, text = param.partition(':=')
+        value = yaml.safe_load(text) if key == name else value
+    return value
 
 
 def paper_message(kind, stamp_ns):
@@ -442,7 +450,7 @@ def main():
     for rate in options.rates:
         domain = unique_domain_id()
         for label, node_env, node_params in variants(options):
-            priority = thread_priority(node_params)
+            priority = node_setting(manipulator, node_params, 'thread_priority')
             bare = {name: run_bare_timer(rate, options.seconds, domain, name, priority)
                     for name in EXECUTORS + ('work',)}
             run = run_node(rate, options.seconds, domain, options.points, options.repeats, options.stream_rate,
@@ -463,16 +471,6 @@ def variants(options):
         return [(' (as given)', None, options.node_param),
                 (f' (with {options.compare_param})', None, options.node_param + [options.compare_param])] * 2
     return [('', None, options.node_param)]
-
-
-def thread_priority(node_params):
-    """The node's thread_priority with these parameters (the last given, else its default)."""
-    from pm_dynamics.model.node_settings import NODE_SETTINGS
-    priority = NODE_SETTINGS['thread_priority'].default
-    for param in node_params:
-        name, _, value = param.partition(':=')
-        priority = int(value) if name == 'thread_priority' else priority
-    return priority
 
 
 def print_node_run(rate, label, bare, ticks, compute, failed, arrivals):

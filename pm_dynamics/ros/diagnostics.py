@@ -153,7 +153,7 @@ def diagnostics(node, tick, window, stamp):
         'force limits': (f'force_limit_policy {mechanism.force_limit_policy}'
                          if node.manipulator.model.bounds.force_limited else 'none configured'),
         'tick rate configured (Hz)': f'{node.rate_hz:g}',
-        'tick thread scheduling': node.scheduling,
+        'tick thread scheduling': node.tick_scheduling,
         'tick rate achieved (Hz)': _rate_text(current, window, rate),
         'compute time mean (ms)': f'{mean:.4f}',
         'compute time max (ms)': f'{window.longest_compute * 1e3:.4f}',

@@ -90,7 +90,7 @@ class DynamicsNode(Node):
             raise
         self.get_logger().info(
             f'{len(self.manipulator.names)} actuators {list(self.manipulator.names)}, model {self.model}, '
-            f'{self.rate_hz:g} Hz ({self.scheduling}), efforts {self.effort_output} '
+            f'{self.rate_hz:g} Hz ({self.tick_scheduling}), efforts {self.effort_output} '
             f'({EFFORT_OUTPUTS[self.effort_output]}); waiting for '
             f'{self.intake.subscription.topic_name} or '
             f'{self.streams.subscriptions[0].topic_name}')
@@ -110,7 +110,7 @@ class DynamicsNode(Node):
         self.effort_output = settings['effort_output']     # what the efforts carry (tick.efforts_of)
         # This thread spins the node (the lifecycle node's configure is one of its callbacks): before the timers, so
         # that the executor's timers thread, made from it when it first spins one, takes the same (scheduling.py).
-        self.scheduling, refusal = scheduling.use_fifo(settings['thread_priority'])
+        self.tick_scheduling, refusal = scheduling.use_fifo(settings['thread_priority'])
         if refusal is not None:
             self.get_logger().warn(f'thread_priority: {refusal}; the ticks run normally scheduled')
 
