@@ -242,14 +242,25 @@ def test_a_lower_mobility_mechanism_follows_a_stream_with_its_twist_and_accelera
                 for kind, msg_type in (('pose', PoseStamped), ('twist', TwistStamped), ('accel', AccelStamped))}
         for publisher in pubs.values():
             client.spin_until(lambda: publisher.get_subscription_count() > 0, 15.0, publisher.topic_name)
-        start = client.now_ns()
-        stamps = start + np.arange(40) * 10_000_000
-        motion = paper_example.motion((stamps - start) * 1e-9 + 1.0)
-        for k, t in enumerate(stamps):
-            pubs['twist'].publish(rates_message('twist', motion.twist[k], stamp_ns=t))
-            pubs['pose'].publish(pose_message(t, motion.position[k], motion.quaternion[k]))
-            pubs['accel'].publish(rates_message('accel', motion.accel[k], stamp_ns=t))
+        motion = paper_example.motion(np.arange(40) * 0.01 + 1.0)
+
+        def send(k, stamp):
+            pubs['twist'].publish(rates_message('twist', motion.twist[k], stamp_ns=stamp))
+            pubs['pose'].publish(pose_message(stamp, motion.position[k], motion.quaternion[k]))
+            pubs['accel'].publish(rates_message('accel', motion.accel[k], stamp_ns=stamp))
             client.spin_for(0.01)
+        # The first sample until the node has one: its readers may match these (best-effort) writers a while after
+        # they matched its readers, and lose what comes before (seen once under colcon test). Its repeats are refused
+        # (a pose not after the previous one) or make the same sample; the others are stamped from then on, 10 ms
+        # apart.
+        first = client.now_ns()
+        send(0, first)
+        while not diagnostics or int(diagnostic_values(diagnostics[-1][1])['stream samples']) == 0:
+            assert client.now_ns() - first < 10_000_000_000, 'the node never took the first stream sample'
+            send(0, first)
+        start = client.now_ns()
+        for k in range(1, len(motion.t)):
+            send(k, start + k * 10_000_000)
         client.spin_for(0.3)
         expected = Manipulator.from_yaml(CONFIG / 'up_spr_spu.yaml').solve(motion.position, motion.quaternion,
                                                                           motion.twist, motion.accel).forces
